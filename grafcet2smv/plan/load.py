@@ -1,0 +1,263 @@
+"""Return a validated Plan from JSON or timepoint text, or raise one located PlanError."""
+
+from __future__ import annotations
+
+import difflib
+import json
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from pydantic import ValidationError
+
+from ..errors import PlanError, PlanSyntaxError
+from .jsonpos import format_path, locate
+from .model import Plan
+
+MAX_PLAN_BYTES = 8 * 1024 * 1024
+"""Plans above this size are refused before parsing (override with GRAFCET2SMV_MAX_PLAN_BYTES)."""
+
+Locator = Callable[[Sequence[str | int]], "tuple[int, int] | None"]
+
+
+@dataclass(frozen=True)
+class PlanWarning:
+    """A finding that does not stop the plan (an unknown command name, an idle vehicle)."""
+
+    path: str
+    message: str
+    line: int | None = None
+    column: int | None = None
+
+
+@dataclass(frozen=True)
+class LoadedPlan:
+    """A plan with the text it came from, its form and how to find its parts in that text."""
+
+    plan: Plan
+    source: str
+    text: str
+    form: str  # "json" or "text"
+    locator: Locator
+    warnings: tuple[PlanWarning, ...] = field(default=())
+
+    def line_of(self, path: Sequence[str | int]) -> int | None:
+        """Return the line of the plan element at ``path`` in the source text."""
+        pos = self.locator(path)
+        return pos[0] if pos else None
+
+    def command_path(self, command_id: str) -> tuple[str | int, ...]:
+        """Return the JSON path of a command."""
+        i, j = self.plan.position_of[command_id]
+        return ("missions", i, "commands", j)
+
+
+def _max_bytes() -> int:
+    import os
+
+    try:
+        return int(os.environ.get("GRAFCET2SMV_MAX_PLAN_BYTES", MAX_PLAN_BYTES))
+    except ValueError:
+        return MAX_PLAN_BYTES
+
+
+def _reject_constant(name: str) -> float:
+    raise ValueError(f"non-finite number {name} is not allowed")
+
+
+def parse_json_text(text: str, source: str | None = None) -> object:
+    """Return the JSON value of ``text``, refusing NaN/Infinity, with a located error."""
+    try:
+        return json.loads(text, parse_constant=_reject_constant)
+    except json.JSONDecodeError as exc:
+        raise PlanSyntaxError(
+            f"malformed JSON: {exc.msg}", source=source, line=exc.lineno, column=exc.colno
+        ) from None
+    except ValueError as exc:  # the parse_constant hook
+        raise PlanSyntaxError(str(exc), source=source) from None
+
+
+def _from_validation(exc: ValidationError, locator: Locator, source: str | None) -> PlanError:
+    errors = exc.errors(include_url=False)
+    first = errors[0]
+    loc = tuple(k for k in first["loc"] if isinstance(k, str | int))
+    # pydantic adds union-member tags (e.g. 'bool', 'int') to the path of a param: drop them
+    clean: list[str | int] = []
+    for k in loc:
+        if k in {"bool", "int", "float", "str"} and clean and clean[-2:-1] == ["params"]:
+            break
+        clean.append(k)
+    msg = first["msg"]
+    if msg.startswith("Value error, "):
+        msg = msg[len("Value error, ") :]
+    if first["type"] == "extra_forbidden":
+        msg = f"unknown field {clean[-1]!r}"
+    elif first["type"] == "missing":
+        msg = f"missing field {clean[-1]!r}"
+    elif first["type"].startswith("union") or "bool" in str(first["loc"]):
+        msg = "must be a number, a string or a boolean"
+    if len(errors) > 1:
+        msg += f" (and {len(errors) - 1} more error{'s' if len(errors) > 2 else ''})"
+    pos = locator(clean)
+    return PlanError(
+        msg,
+        source=source,
+        path=format_path(clean) or None,
+        line=pos[0] if pos else None,
+        column=pos[1] if pos else None,
+    )
+
+
+def _suggest(name: str, known: Sequence[str]) -> str:
+    close = difflib.get_close_matches(name, list(known), n=1)
+    return f" (did you mean {close[0]!r}?)" if close else ""
+
+
+def check_references(plan: Plan, locator: Locator, source: str | None = None) -> list[PlanWarning]:
+    """Raise PlanError for cross-reference errors; return the warnings."""
+
+    def fail(path: tuple[str | int, ...], message: str) -> PlanError:
+        pos = locator(path)
+        return PlanError(
+            message,
+            source=source,
+            path=format_path(path),
+            line=pos[0] if pos else None,
+            column=pos[1] if pos else None,
+        )
+
+    seen_v: set[str] = set()
+    for i, v in enumerate(plan.vehicles):
+        if v.id in seen_v:
+            raise fail(("vehicles", i, "id"), f"duplicate vehicle id {v.id!r}")
+        seen_v.add(v.id)
+    seen_a: set[str] = set()
+    for i, a in enumerate(plan.areas):
+        if a.id in seen_a:
+            raise fail(("areas", i, "id"), f"duplicate area id {a.id!r}")
+        seen_a.add(a.id)
+    seen_c: set[str] = set()
+    owner: dict[str, int] = {}
+    for i, m in enumerate(plan.missions):
+        if m.vehicle not in seen_v:
+            raise fail(
+                ("missions", i, "vehicle"),
+                f"unknown vehicle {m.vehicle!r}{_suggest(m.vehicle, sorted(seen_v))}",
+            )
+        if m.vehicle in owner:
+            raise fail(
+                ("missions", i, "vehicle"),
+                f"vehicle {m.vehicle!r} already has a mission (missions[{owner[m.vehicle]}]);"
+                " one mission per vehicle",
+            )
+        owner[m.vehicle] = i
+        for j, c in enumerate(m.commands):
+            if c.id in seen_c:
+                raise fail(("missions", i, "commands", j, "id"), f"duplicate command id {c.id!r}")
+            seen_c.add(c.id)
+    known = list(plan.commands)
+    for i, m in enumerate(plan.missions):
+        for j, c in enumerate(m.commands):
+            seen_cond: set[str] = set()
+            for k, cond in enumerate(c.conditions):
+                path = ("missions", i, "commands", j, "conditions", k)
+                if cond == c.id:
+                    raise fail(path, f"command {c.id!r} cannot wait for itself")
+                if cond not in plan.commands:
+                    raise fail(path, f"unknown command {cond!r}{_suggest(cond, known)}")
+                if cond in seen_cond:
+                    raise fail(path, f"condition {cond!r} is listed twice")
+                seen_cond.add(cond)
+    warnings = []
+    for i, v in enumerate(plan.vehicles):
+        if v.id not in owner:
+            pos = locator(("vehicles", i))
+            warnings.append(
+                PlanWarning(
+                    format_path(("vehicles", i)),
+                    f"vehicle {v.id!r} has no mission",
+                    *(pos or (None, None)),
+                )
+            )
+    return warnings
+
+
+def plan_from_data(data: object, locator: Locator, source: str | None = None) -> tuple[Plan, list[PlanWarning]]:
+    """Return the validated plan of a JSON value."""
+    if not isinstance(data, dict):
+        raise PlanError("a plan must be a JSON object", source=source, line=1, column=1)
+    try:
+        plan = Plan.model_validate(data)
+    except ValidationError as exc:
+        raise _from_validation(exc, locator, source) from None
+    return plan, check_references(plan, locator, source)
+
+
+def parse_plan_json(text: str, source: str | None = None) -> LoadedPlan:
+    """Return the plan of a JSON text."""
+    data = parse_json_text(text, source)
+
+    def locator(path: Sequence[str | int]) -> tuple[int, int] | None:
+        return locate(text, path)
+
+    plan, warnings = plan_from_data(data, locator, source)
+    return LoadedPlan(plan, source or "<string>", text, "json", locator, tuple(warnings))
+
+
+def parse_plan_listing(text: str, source: str | None = None) -> LoadedPlan:
+    """Return the plan of a timepoint text listing."""
+    from .text import parse_listing
+
+    data, positions = parse_listing(text, source)
+
+    def locator(path: Sequence[str | int]) -> tuple[int, int] | None:
+        key = tuple(path)
+        while key:
+            if key in positions:
+                return positions[key]
+            key = key[:-1]
+        return None
+
+    plan, warnings = plan_from_data(data, locator, source)
+    return LoadedPlan(plan, source or "<string>", text, "text", locator, tuple(warnings))
+
+
+def detect_form(text: str, name: str = "") -> str:
+    """Return "json" or "text": by extension first, then by the first character."""
+    if name.endswith(".json"):
+        return "json"
+    if name.endswith((".txt", ".plan", ".tp")):
+        return "text"
+    return "json" if text.lstrip().startswith("{") else "text"
+
+
+def load_plan(path: str | Path, form: str | None = None) -> LoadedPlan:
+    """Return the plan read from ``path`` (JSON or timepoint text)."""
+    p = Path(path)
+    source = str(path)
+    try:
+        size = p.stat().st_size
+    except FileNotFoundError:
+        raise PlanError("no such file", source=source) from None
+    except OSError as exc:
+        raise PlanError(f"cannot read: {exc.strerror}", source=source) from None
+    if p.is_dir():
+        raise PlanError("is a folder, not a plan file", source=source)
+    limit = _max_bytes()
+    if size > limit:
+        raise PlanError(
+            f"plan is {size / 1e6:.1f} MB, above the {limit / 1e6:.1f} MB limit"
+            " (set GRAFCET2SMV_MAX_PLAN_BYTES to raise it)",
+            source=source,
+        )
+    raw = p.read_bytes()
+    try:
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        line = raw.count(b"\n", 0, exc.start) + 1
+        col = exc.start - (raw.rfind(b"\n", 0, exc.start) + 1) + 1
+        raise PlanSyntaxError("not UTF-8 text", source=source, line=line, column=col) from None
+    form = form or detect_form(text, p.name)
+    if form == "json":
+        return parse_plan_json(text, source)
+    return parse_plan_listing(text, source)

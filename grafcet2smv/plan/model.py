@@ -1,0 +1,120 @@
+"""Return the typed, frozen mission-plan model (spec/plan-format.md, version 1).
+
+The pydantic models check the shape of a plan; ``check_references`` checks what
+a schema cannot (unique ids, known vehicles, conditions on known commands).
+Raw dicts stop at ``plan.load``; everything downstream sees these models.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import cached_property
+from typing import Annotated, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, StrictBool, StrictFloat, StrictInt, StrictStr
+from pydantic import field_validator
+
+PLAN_FORMAT = "grafcet2smv/plan@1"
+
+NonEmptyStr = Annotated[str, Field(min_length=1)]
+ParamValue = StrictBool | StrictInt | StrictFloat | StrictStr
+
+
+class _Frozen(BaseModel):
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+
+class Vehicle(_Frozen):
+    """A vehicle of the team: its id and type (UGV, UAV, USV, UUV or another name)."""
+
+    id: NonEmptyStr
+    type: NonEmptyStr
+
+
+class Command(_Frozen):
+    """One mission command: its id, command name, parameters and the commands it waits for."""
+
+    id: NonEmptyStr
+    command: NonEmptyStr
+    params: dict[NonEmptyStr, ParamValue] = Field(default_factory=dict)
+    conditions: tuple[NonEmptyStr, ...] = ()
+
+    @field_validator("params")
+    @classmethod
+    def _finite(cls, params: dict[str, ParamValue]) -> dict[str, ParamValue]:
+        for key, value in params.items():
+            if isinstance(value, float) and not math.isfinite(value):
+                raise ValueError(f"parameter {key!r} must be a finite number, not {value}")
+        return params
+
+    def number(self, key: str) -> float | None:
+        """Return the numeric parameter ``key`` or None."""
+        value = self.params.get(key)
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            return None
+        return float(value)
+
+    @property
+    def target(self) -> tuple[float, float] | None:
+        """Return the (pos_x, pos_y) target of a motion command, if it has one."""
+        x, y = self.number("pos_x"), self.number("pos_y")
+        return None if x is None or y is None else (x, y)
+
+    @property
+    def object(self) -> str | None:
+        """Return the ``object`` parameter of a pick/place command, if any."""
+        value = self.params.get("object")
+        return value if isinstance(value, str) else None
+
+
+class Mission(_Frozen):
+    """The ordered commands of one vehicle."""
+
+    vehicle: NonEmptyStr
+    commands: tuple[Command, ...] = Field(min_length=1)
+
+
+FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
+
+
+class Area(_Frozen):
+    """A restricted area: a polygon in the plan's x/y frame."""
+
+    id: NonEmptyStr
+    kind: Literal["restricted"] = "restricted"
+    polygon: tuple[tuple[FiniteFloat, FiniteFloat], ...] = Field(min_length=3)
+
+
+class Plan(_Frozen):
+    """A mission plan: vehicles, one mission each, conditions and restricted areas."""
+
+    format: Literal["grafcet2smv/plan@1"] = PLAN_FORMAT
+    name: str | None = None
+    safety_distance: Annotated[float, Field(ge=0, allow_inf_nan=False)] = 0.0
+    vehicles: tuple[Vehicle, ...] = Field(min_length=1)
+    missions: tuple[Mission, ...] = Field(min_length=1)
+    areas: tuple[Area, ...] = ()
+
+    @cached_property
+    def commands(self) -> dict[str, Command]:
+        """Return every command by id, in mission order."""
+        return {c.id: c for m in self.missions for c in m.commands}
+
+    @cached_property
+    def vehicle_by_id(self) -> dict[str, Vehicle]:
+        """Return every vehicle by id."""
+        return {v.id: v for v in self.vehicles}
+
+    @cached_property
+    def mission_of(self) -> dict[str, int]:
+        """Return, for each command id, the index of its mission."""
+        return {c.id: i for i, m in enumerate(self.missions) for c in m.commands}
+
+    @cached_property
+    def position_of(self) -> dict[str, tuple[int, int]]:
+        """Return, for each command id, (mission index, position in the mission)."""
+        return {c.id: (i, j) for i, m in enumerate(self.missions) for j, c in enumerate(m.commands)}
+
+    def mission_for(self, vehicle: str) -> Mission | None:
+        """Return the mission of ``vehicle``, if it has one."""
+        return next((m for m in self.missions if m.vehicle == vehicle), None)
