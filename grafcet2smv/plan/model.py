@@ -115,6 +115,10 @@ class Plan(_Frozen):
         """Return, for each command id, (mission index, position in the mission)."""
         return {c.id: (i, j) for i, m in enumerate(self.missions) for j, c in enumerate(m.commands)}
 
+    def to_json_data(self) -> dict[str, object]:
+        """Return the canonical JSON object of the plan (defaults left out, format first)."""
+        return {"format": self.format, **self.model_dump(mode="json", exclude_defaults=True)}
+
     def mission_for(self, vehicle: str) -> Mission | None:
         """Return the mission of ``vehicle``, if it has one."""
         return next((m for m in self.missions if m.vehicle == vehicle), None)

@@ -1,0 +1,1 @@
+"""Model checking: verdict values, the Checker protocol, the backend registry and backends."""

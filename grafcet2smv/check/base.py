@@ -1,0 +1,145 @@
+"""Return the Checker protocol, what a check is asked, and the explicit backend registry.
+
+Each backend declares its capabilities; a property that needs one it lacks is
+answered UNSUPPORTED (never a guess). Backends live one per module; the
+registry below is an explicit dict of lazy constructors — no entry points.
+"""
+
+from __future__ import annotations
+
+import importlib
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from enum import Enum
+from typing import Protocol
+
+from ..ctl.syntax import Formula
+from ..grafcet.model import Grafcet
+from ..transform.plan_to_grafcet import PlanGrafcet, TraceMap
+from .verdict import Result
+
+COMMANDS_FINISH = "commands-finish"
+NO_ASSUMPTION = "none"
+ASSUMPTIONS = (COMMANDS_FINISH, NO_ASSUMPTION)
+
+
+class Capability(str, Enum):
+    CTL = "ctl"  # full CTL (nested path quantifiers)
+    INVARIANT = "invariant"  # AG of a state predicate
+    REACHABILITY = "reachability"  # EF of a state predicate
+    FAIRNESS = "fairness"  # justice constraints (spec §5)
+    INTEGERS = "integers"  # bounded-integer variables
+    EDGES = "edges"  # ↑/↓ of inputs in receptivities
+    TRACES = "traces"  # counterexamples and witnesses
+
+
+@dataclass(frozen=True)
+class Justice:
+    """A justice constraint on events: infinitely often, step not active or ``input`` true (§5)."""
+
+    step: str
+    input: str
+
+
+@dataclass(frozen=True)
+class Target:
+    """What is checked: a GRAFCET, with the plan trace map behind it if it came from a plan."""
+
+    grafcet: Grafcet
+    trace: TraceMap | None = None
+    plan_grafcet: PlanGrafcet | None = None
+
+    @staticmethod
+    def of_plan(pg: PlanGrafcet) -> Target:
+        return Target(pg.grafcet, pg.trace, pg)
+
+
+def commands_finish(target: Target) -> tuple[Justice, ...]:
+    """Return the default plan assumption: every command eventually finishes (spec §5)."""
+    if target.trace is None:
+        return ()
+    return tuple(
+        Justice(step, target.trace.command_input[cmd])
+        for cmd, step in target.trace.command_step.items()
+    )
+
+
+def justice_for(target: Target, assumption: str) -> tuple[Justice, ...]:
+    """Return the justice constraints of an assumption name."""
+    if assumption == COMMANDS_FINISH:
+        return commands_finish(target)
+    if assumption == NO_ASSUMPTION:
+        return ()
+    raise ValueError(f"unknown assumption {assumption!r}; known: {', '.join(ASSUMPTIONS)}")
+
+
+@dataclass(frozen=True)
+class Query:
+    """One property to check: its id, resolved formula and the text it was written as."""
+
+    id: str
+    formula: Formula  # resolved (atoms are Pred/Flag)
+    text: str
+
+
+@dataclass(frozen=True)
+class Availability:
+    """Whether a backend can run here: found, version, path, and why not."""
+
+    found: bool
+    version: str = ""
+    path: str = ""
+    message: str = ""
+
+
+class Checker(Protocol):
+    """A model-checking backend."""
+
+    name: str
+    capabilities: frozenset[Capability]
+
+    def available(self) -> Availability:
+        """Return whether this backend can run here."""
+        ...
+
+    def check(
+        self,
+        target: Target,
+        queries: Sequence[Query],
+        *,
+        assumption: str = COMMANDS_FINISH,
+        timeout: float | None = None,
+    ) -> list[Result]:
+        """Return one Result per query, in order; never raise for a tool failure."""
+        ...
+
+
+@dataclass(frozen=True)
+class BackendSpec:
+    """A registry entry: the module and class that implement a backend."""
+
+    module: str
+    cls: str
+    options: dict[str, object] = field(default_factory=dict)
+
+
+# The explicit registry. Modules are imported only when a backend is used.
+REGISTRY: dict[str, BackendSpec] = {
+    "embedded": BackendSpec("grafcet2smv.check.embedded", "EmbeddedChecker"),
+    "explicit": BackendSpec("grafcet2smv.check.explicit", "ExplicitChecker"),
+    "nusmv": BackendSpec("grafcet2smv.check.nusmv", "NuSMVChecker", {"flavour": "nusmv"}),
+    "nuxmv": BackendSpec("grafcet2smv.check.nusmv", "NuSMVChecker", {"flavour": "nuxmv"}),
+    "its": BackendSpec("grafcet2smv.check.its", "ITSChecker"),
+}
+DEFAULT_BACKEND = "embedded"
+
+
+def get_checker(name: str, **options: object) -> Checker:
+    """Return a backend instance by registry name (options such as a binary path)."""
+    from ..errors import InputError
+
+    spec = REGISTRY.get(name)
+    if spec is None:
+        raise InputError(f"unknown backend {name!r}; known: {', '.join(REGISTRY)}")
+    factory: Callable[..., Checker] = getattr(importlib.import_module(spec.module), spec.cls)
+    return factory(**{**spec.options, **options})

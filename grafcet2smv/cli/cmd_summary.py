@@ -1,0 +1,67 @@
+"""``grafcet2smv summary``: print the GRAFCET a plan becomes."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+
+from ..grafcet.expr import to_text
+from ..grafcet.model import Grafcet, VarKind
+from ..transform.plan_to_grafcet import PlanGrafcet
+from .common import load_input
+
+
+def summary_text(g: Grafcet, pg: PlanGrafcet | None) -> str:
+    """Return a readable summary of a GRAFCET: missions, steps, transitions, variables."""
+    lines: list[str] = []
+    n_in = len(g.vars_of(VarKind.INPUT))
+    lines.append(
+        f"GRAFCET {g.name}: {len(g.steps)} steps ({len(g.initial_steps)} initial),"
+        f" {len(g.transitions)} transitions, {n_in} inputs,"
+        f" {len(g.internals)} internal variables, {len(g.outputs)} outputs"
+    )
+    if pg is not None:
+        tr = pg.trace
+        for m in pg.plan.missions:
+            v = pg.plan.vehicle_by_id[m.vehicle]
+            lines.append(f"\nmission {m.vehicle} ({v.type}), {len(m.commands)} commands:")
+            for s in tr.mission_steps[m.vehicle]:
+                step = g.step_by_name[s]
+                out = [t for t in g.downstream(s)]
+                rec = ", ".join(
+                    f"{t.name}: {to_text(t.receptivity)}" + (" (final)" if not t.post else f" -> {','.join(t.post)}")
+                    for t in out
+                )
+                origin = tr.steps[s]
+                what = "initial step" if origin.command is None else step.comment.split(": ", 1)[1]
+                mark = "[[" + s + "]]" if step.initial else " [" + s + "] "
+                lines.append(f"  {mark:<8} {what:<52} {rec}")
+        if g.internals:
+            lines.append("\ncondition variables:")
+            for v in g.internals:
+                o = tr.variables[v.name]
+                lines.append(
+                    f"  {v.name}: set when {o.command} finishes (step {tr.command_step[o.command]});"
+                    f" awaited by {', '.join(o.waiters)}"
+                )
+        else:
+            lines.append("\ncondition variables: none")
+    else:
+        for s in g.steps:
+            lines.append(f"  step {s.name}{' (initial)' if s.initial else ''}")
+        for t in g.transitions:
+            lines.append(f"  transition {t.name}: {','.join(t.pre)} -> {','.join(t.post) or '(final)'} if {to_text(t.receptivity)}")
+    return "\n".join(lines) + "\n"
+
+
+def summary(
+    plan: Path = typer.Argument(..., help="A plan (JSON or listing) or a GRAFCET model (.grafcet.json)."),
+) -> None:
+    """Print the missions, steps, transitions and condition variables of the GRAFCET."""
+    loaded = load_input(plan)
+    typer.echo(summary_text(loaded.grafcet, loaded.plan_grafcet), nl=False)
+
+
+def register(app: typer.Typer) -> None:
+    app.command("summary")(summary)

@@ -1,0 +1,59 @@
+"""Return what several commands share: loading a plan or model, writing output."""
+
+from __future__ import annotations
+
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+import typer
+
+from ..errors import InputError
+from ..grafcet.model import Grafcet
+from ..plan.load import LoadedPlan, load_plan
+from ..transform.plan_to_grafcet import PlanGrafcet, plan_to_grafcet
+
+
+@dataclass(frozen=True)
+class Loaded:
+    """A loaded input: a plan with its GRAFCET, or a bare GRAFCET model."""
+
+    grafcet: Grafcet
+    plan: LoadedPlan | None = None
+    plan_grafcet: PlanGrafcet | None = None
+    source: str = ""
+
+
+def warn(message: str) -> None:
+    """Print a warning line on stderr."""
+    typer.echo(f"warning: {message}", err=True)
+
+
+def load_input(path: Path, form: str | None = None, quiet: bool = False) -> Loaded:
+    """Return the plan (JSON or listing) or bare GRAFCET model (.grafcet.json) at ``path``."""
+    name = path.name
+    if name.endswith(".grafcet.json"):
+        from ..grafcet.io import load_grafcet
+
+        return Loaded(load_grafcet(path), source=str(path))
+    lp = load_plan(path, form)
+    if not quiet:
+        for w in lp.warnings:
+            where = f"{lp.source}:{w.line}:{w.column}" if w.line else lp.source
+            warn(f"{where}: {w.path}: {w.message}")
+    pg = plan_to_grafcet(lp.plan)
+    return Loaded(pg.grafcet, lp, pg, str(path))
+
+
+def write_output(text: str, output: Path | None) -> None:
+    """Write ``text`` to ``output``, or to stdout when it is None or '-'."""
+    if output is None or str(output) == "-":
+        sys.stdout.write(text)
+        if not text.endswith("\n"):
+            sys.stdout.write("\n")
+        return
+    try:
+        output.parent.mkdir(parents=True, exist_ok=True)
+        output.write_text(text, encoding="utf-8")
+    except OSError as exc:
+        raise InputError(f"cannot write: {exc.strerror}", source=str(output)) from None

@@ -1,0 +1,1 @@
+"""CTL: the formula syntax (no model knowledge), its parser, and atom resolution."""

@@ -1,0 +1,213 @@
+"""Return the evolution of a GRAFCET, explicitly, by spec/grafcet-semantics.md §2–3.
+
+This is the reference interpreter: one external event = the firing of all
+firable transitions at once, repeated with the same inputs until the situation
+is stable (IEC 60848 evolution rules 2–5, "search for stability"). A conflict
+of stored actions or a transient evolution that revisits a situation is an
+error outcome, never resolved silently. The embedded checker, the exports and
+the simulation are tested against it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+from .expr import Value, eval_int, evaluate
+from .model import Grafcet
+
+CONFLICT = "conflict"
+UNSTABLE = "unstable"
+RANGE = "range"
+
+
+@dataclass(frozen=True)
+class Situation:
+    """The active steps and the values of the internal variables."""
+
+    active: frozenset[str]
+    values: tuple[tuple[str, Value], ...] = ()
+
+    @property
+    def env(self) -> dict[str, Value]:
+        return dict(self.values)
+
+    def __str__(self) -> str:
+        steps = ",".join(sorted(self.active)) or "-"
+        vals = " ".join(f"{k}={int(v) if isinstance(v, bool) else v}" for k, v in self.values)
+        return f"{{{steps}}} {vals}".rstrip()
+
+
+@dataclass(frozen=True)
+class Firing:
+    """One simultaneous firing (a micro-step of the transient evolution)."""
+
+    transitions: tuple[str, ...]
+    deactivated: tuple[str, ...]
+    activated: tuple[str, ...]
+    assignments: tuple[tuple[str, Value], ...]
+    after: Situation
+
+
+@dataclass(frozen=True)
+class EventOutcome:
+    """The result of one external event: the new stable situation, or an error."""
+
+    situation: Situation
+    firings: tuple[Firing, ...] = ()
+    error: str | None = None
+    detail: str = ""
+
+    @property
+    def fired(self) -> tuple[str, ...]:
+        return tuple(t for f in self.firings for t in f.transitions)
+
+
+def initial_situation(g: Grafcet) -> Situation:
+    """Return X = S0 with every internal variable at its initial value."""
+    return Situation(g.initial_steps, tuple((v.name, v.init) for v in g.internals))
+
+
+def firable(g: Grafcet, sit: Situation, inputs: Mapping[str, Value], previous: Mapping[str, Value] | None = None) -> tuple[str, ...]:
+    """Return the names of the transitions enabled and receptive under ``inputs``."""
+    env = {**sit.env, **inputs}
+    return tuple(
+        t.name
+        for t in g.transitions
+        if all(p in sit.active for p in t.pre) and evaluate(t.receptivity, env, sit.active, previous)
+    )
+
+
+def fire(
+    g: Grafcet,
+    sit: Situation,
+    names: tuple[str, ...],
+    inputs: Mapping[str, Value],
+) -> tuple[Firing | None, str]:
+    """Return the firing of ``names`` from ``sit``, or (None, reason) on a conflict."""
+    trans = [g.transition_by_name[n] for n in names]
+    deact = {p for t in trans for p in t.pre}
+    act = {q for t in trans for q in t.post}
+    new_active = (sit.active - deact) | act
+    env = {**sit.env, **inputs}
+    leaving = deact - act
+    entering = act - sit.active
+    writes: dict[str, tuple[Value, str]] = {}
+    for a in g.stored_actions:
+        if (a.when == "deactivation" and a.step in leaving) or (a.when == "activation" and a.step in entering):
+            decl = g.variable_by_name[a.variable]
+            value: Value = (
+                evaluate(a.value, env, sit.active) if decl.is_bool else eval_int(a.value, env)  # type: ignore[arg-type]
+            )
+            if a.variable in writes and writes[a.variable][0] != value:
+                return None, (
+                    f"{CONFLICT}: {a.variable} := {writes[a.variable][0]!r} (step {writes[a.variable][1]})"
+                    f" and := {value!r} (step {a.step}) in one firing"
+                )
+            if not decl.is_bool:
+                rng = decl.type
+                assert not isinstance(rng, str)
+                if not rng.lo <= int(value) <= rng.hi:
+                    return None, f"{RANGE}: {a.variable} := {value} outside {rng.lo}..{rng.hi}"
+            writes[a.variable] = (value, a.step)
+    values = tuple((k, writes[k][0] if k in writes else v) for k, v in sit.values)
+    after = Situation(frozenset(new_active), values)
+    return (
+        Firing(
+            tuple(sorted(names)),
+            tuple(sorted(leaving)),
+            tuple(sorted(entering)),
+            tuple(sorted((k, v[0]) for k, v in writes.items())),
+            after,
+        ),
+        "",
+    )
+
+
+def event(
+    g: Grafcet,
+    sit: Situation,
+    inputs: Mapping[str, Value],
+    previous: Mapping[str, Value] | None = None,
+) -> EventOutcome:
+    """Return the outcome of the external event ``inputs`` from the stable situation ``sit``."""
+    seen = {sit: 0}
+    trail = [sit]
+    firings: list[Firing] = []
+    current = sit
+    while True:
+        names = firable(g, current, inputs, previous)
+        if not names:
+            return EventOutcome(current, tuple(firings))
+        firing, reason = fire(g, current, names, inputs)
+        if firing is None:
+            kind = reason.split(":", 1)[0]
+            return EventOutcome(sit, tuple(firings), kind, reason)
+        firings.append(firing)
+        current = firing.after
+        if current in seen:
+            cycle = trail[seen[current] :] + [current]
+            return EventOutcome(
+                sit,
+                tuple(firings),
+                UNSTABLE,
+                "unstable: the transient evolution cycles through " + " -> ".join(str(s) for s in cycle),
+            )
+        seen[current] = len(trail)
+        trail.append(current)
+
+
+def outputs(g: Grafcet, sit: Situation) -> dict[str, bool]:
+    """Return the values of the outputs in a stable situation (continuous actions)."""
+    out = {v.name: False for v in g.outputs}
+    env = sit.env
+    for a in g.continuous_actions:
+        if a.step in sit.active and evaluate(a.condition, env, sit.active):
+            out[a.output] = True
+    return out
+
+
+@dataclass(frozen=True)
+class State:
+    """A state of the Kripke structure: a stable situation, or an error sink."""
+
+    situation: Situation
+    error: str | None = None
+    last_inputs: tuple[tuple[str, Value], ...] = field(default=())
+
+
+def atoms(g: Grafcet, state: State) -> dict[str, Value]:
+    """Return the atomic propositions of a state: X_s, internals, outputs, error flags."""
+    sit = state.situation
+    vals: dict[str, Value] = {f"X{s.name}": s.name in sit.active for s in g.steps}
+    vals.update(sit.env)
+    vals.update(outputs(g, sit))
+    vals["error"] = state.error is not None
+    vals["conflict"] = state.error in (CONFLICT, RANGE)
+    vals["unstable"] = state.error == UNSTABLE
+    return vals
+
+
+def uses_edges(g: Grafcet) -> bool:
+    """Return True if a receptivity or action reads ↑/↓ of an input."""
+    from .expr import edge_inputs
+
+    return any(edge_inputs(t.receptivity) for t in g.transitions) or any(
+        edge_inputs(a.value) for a in g.stored_actions  # type: ignore[arg-type]
+    )
+
+
+def successor(g: Grafcet, state: State, inputs: Mapping[str, Value]) -> tuple[State, EventOutcome | None]:
+    """Return the Kripke successor of ``state`` under the event ``inputs``.
+
+    Error states are sinks (a self-loop): the flags stay set and the situation
+    is the one in which the failing event started.
+    """
+    if state.error is not None:
+        return state, None
+    previous = dict(state.last_inputs) if state.last_inputs or uses_edges(g) else None
+    out = event(g, state.situation, inputs, previous)
+    keep = tuple(sorted(inputs.items())) if uses_edges(g) else ()
+    return State(out.situation, out.error, keep), out
+
+

@@ -1,0 +1,144 @@
+"""Return the structural problems of a GRAFCET (graph search, name and type checks)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import networkx as nx
+
+from ..errors import ModelError
+from .expr import Cmp, Expr, IntExpr, IntVar, Rising, Falling, StepVar, Var, walk
+from .model import ContinuousAction, Grafcet, StoredAction, VarKind
+
+
+@dataclass(frozen=True)
+class Problem:
+    """One structural problem: a code, the element concerned, and a sentence."""
+
+    code: str
+    element: str
+    message: str
+
+    def __str__(self) -> str:
+        return f"{self.element}: {self.message}"
+
+
+def _check_expr(
+    g: Grafcet, e: Expr | IntExpr, where: str, allowed: set[VarKind], problems: list[Problem]
+) -> None:
+    for node in walk(e):
+        if isinstance(node, StepVar):
+            if node.step not in g.step_by_name:
+                problems.append(Problem("unknown-step", where, f"X{node.step} names no step"))
+        elif isinstance(node, Var | IntVar | Rising | Falling):
+            decl = g.variable_by_name.get(node.name)
+            if decl is None:
+                problems.append(
+                    Problem("undeclared-variable", where, f"variable {node.name!r} is not declared")
+                )
+                continue
+            if decl.kind not in allowed:
+                problems.append(
+                    Problem(
+                        "wrong-kind",
+                        where,
+                        f"{decl.kind.value} {node.name!r} cannot be read here"
+                        f" (allowed: {', '.join(sorted(k.value for k in allowed))})",
+                    )
+                )
+            if isinstance(node, Rising | Falling) and decl.kind != VarKind.INPUT:
+                problems.append(
+                    Problem("edge-not-input", where, f"edges apply to inputs only, not {node.name!r}")
+                )
+            if isinstance(node, IntVar) and decl.is_bool:
+                problems.append(Problem("type", where, f"{node.name!r} is Boolean, used as an integer"))
+            if isinstance(node, Var | Rising | Falling) and not decl.is_bool:
+                problems.append(Problem("type", where, f"{node.name!r} is an integer, used as a Boolean"))
+        elif isinstance(node, Cmp):
+            pass
+
+
+def validate(g: Grafcet) -> list[Problem]:
+    """Return every structural problem of ``g`` (empty when it is well formed)."""
+    problems: list[Problem] = []
+    for kind, names in (
+        ("step", [s.name for s in g.steps]),
+        ("transition", [t.name for t in g.transitions]),
+        ("variable", [v.name for v in g.variables]),
+    ):
+        seen: set[str] = set()
+        for n in names:
+            if n in seen:
+                problems.append(Problem("duplicate-name", f"{kind} {n}", f"{kind} name {n!r} is used twice"))
+            seen.add(n)
+    if not g.steps:
+        problems.append(Problem("no-steps", g.name, "the GRAFCET has no steps"))
+    if not g.initial_steps:
+        problems.append(Problem("no-initial-step", g.name, "the GRAFCET has no initial step"))
+    for t in g.transitions:
+        where = f"transition {t.name}"
+        if not t.pre:
+            problems.append(Problem("no-upstream", where, "has no upstream step"))
+        for s in (*t.pre, *t.post):
+            if s not in g.step_by_name:
+                problems.append(Problem("unknown-step", where, f"links to unknown step {s!r}"))
+        if len(set(t.pre)) != len(t.pre) or len(set(t.post)) != len(t.post):
+            problems.append(Problem("repeated-step", where, "lists a step twice"))
+        _check_expr(g, t.receptivity, where, {VarKind.INPUT, VarKind.INTERNAL}, problems)
+    for v in g.variables:
+        if not v.is_bool:
+            rng = v.type
+            assert not isinstance(rng, str)
+            if rng.lo > rng.hi:
+                problems.append(Problem("type", f"variable {v.name}", f"empty range {rng.lo}..{rng.hi}"))
+            elif isinstance(v.init, bool) or not rng.lo <= int(v.init) <= rng.hi:
+                problems.append(
+                    Problem("type", f"variable {v.name}", f"initial value {v.init!r} outside {rng.lo}..{rng.hi}")
+                )
+        elif not isinstance(v.init, bool):
+            problems.append(Problem("type", f"variable {v.name}", "a Boolean needs a Boolean initial value"))
+        if v.kind == VarKind.INPUT and v.init is not False:
+            problems.append(Problem("input-init", f"variable {v.name}", "inputs have no initial value"))
+    for i, a in enumerate(g.actions):
+        where = f"action {i} of step {a.step}"
+        if a.step not in g.step_by_name:
+            problems.append(Problem("unknown-step", where, f"is attached to unknown step {a.step!r}"))
+        if isinstance(a, ContinuousAction):
+            decl = g.variable_by_name.get(a.output)
+            if decl is None or decl.kind != VarKind.OUTPUT or not decl.is_bool:
+                problems.append(
+                    Problem("action-target", where, f"continuous actions write Boolean outputs; {a.output!r} is not one")
+                )
+            _check_expr(g, a.condition, where, {VarKind.INTERNAL}, problems)
+        elif isinstance(a, StoredAction):
+            decl = g.variable_by_name.get(a.variable)
+            if decl is None or decl.kind != VarKind.INTERNAL:
+                problems.append(
+                    Problem("action-target", where, f"stored actions write internal variables; {a.variable!r} is not one")
+                )
+            else:
+                is_int_value = isinstance(a.value, IntVar) or type(a.value).__name__ in ("IntConst", "Add", "Sub")
+                if decl.is_bool == is_int_value:
+                    problems.append(Problem("type", where, f"value type does not match {a.variable!r}"))
+            _check_expr(g, a.value, where, {VarKind.INPUT, VarKind.INTERNAL}, problems)
+    if g.initial_steps:
+        graph = g.graph
+        reached = set()
+        for s in g.initial_steps:
+            if ("S", s) in graph:
+                reached |= nx.descendants(graph, ("S", s)) | {("S", s)}
+        for s in g.steps:
+            if ("S", s.name) not in reached:
+                problems.append(
+                    Problem("unreachable-step", f"step {s.name}", "cannot be reached from an initial step")
+                )
+    return problems
+
+
+def ensure_valid(g: Grafcet) -> Grafcet:
+    """Return ``g`` if it is well formed, else raise ModelError naming the first problem."""
+    problems = validate(g)
+    if problems:
+        more = f" (and {len(problems) - 1} more)" if len(problems) > 1 else ""
+        raise ModelError(f"{problems[0]}{more}", path=g.name)
+    return g

@@ -1,0 +1,1 @@
+"""Mission plans: the typed model, JSON and timepoint-listing readers and writers."""

@@ -1,0 +1,1 @@
+"""Transformations between layers, each returning its result and a back-map."""
