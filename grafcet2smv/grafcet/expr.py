@@ -8,6 +8,8 @@ and comparisons of bounded-integer terms.
 
 from __future__ import annotations
 
+import json
+import re
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 from typing import Union
@@ -221,23 +223,37 @@ def evaluate(
     raise TypeError(f"not a Boolean expression: {e!r}")
 
 
+_IDENT = re.compile(r"[A-Za-z0-9_]+")
+_KEYWORDS = {"X", "rise", "fall", "TRUE", "FALSE"}
+
+
+def _name(name: str) -> str:
+    """Return a variable name as the expression parser reads it (quoted unless plain)."""
+    if re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", name) and name not in _KEYWORDS and not re.fullmatch(r"X[0-9A-Za-z_]+", name):
+        return name
+    return json.dumps(name, ensure_ascii=False)
+
+
 def to_text(e: Expr | IntExpr, ascii_only: bool = False) -> str:
-    """Return ``e`` in IEC 60848 notation (¬, ·, +, X12, ↑a), or an ASCII form."""
+    """Return ``e`` in IEC 60848 notation (¬, ·, +, X12, ↑a), or the ASCII form that
+    ``grafcet.parse.parse_expr`` reads back (``!``, ``&``, ``|``, ``X12``, ``rise(a)``)."""
     NOT, AND, OR = ("!", " & ", " | ") if ascii_only else ("¬", "·", " + ")
 
     def go(x: Expr | IntExpr, parent: int) -> str:
         if isinstance(x, Const):
             return "1" if x.value else "0"
         if isinstance(x, Var | IntVar):
-            return x.name
+            return _name(x.name) if ascii_only else x.name
         if isinstance(x, IntConst):
             return str(x.value)
         if isinstance(x, StepVar):
+            if ascii_only and not _IDENT.fullmatch(x.step):
+                return f"X({json.dumps(x.step, ensure_ascii=False)})"
             return f"X{x.step}"
         if isinstance(x, Rising):
-            return ("rise " if ascii_only else "↑") + x.name
+            return f"rise({_name(x.name)})" if ascii_only else "↑" + x.name
         if isinstance(x, Falling):
-            return ("fall " if ascii_only else "↓") + x.name
+            return f"fall({_name(x.name)})" if ascii_only else "↓" + x.name
         if isinstance(x, Not):
             return NOT + go(x.arg, 3)
         if isinstance(x, And):
