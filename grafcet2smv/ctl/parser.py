@@ -118,7 +118,8 @@ def parse_ctl(text: str, source: str | None = None) -> s.Formula:
         tree = _parser.parse(text)
     except UnexpectedInput as exc:
         col = getattr(exc, "column", None)
-        if isinstance(exc, UnexpectedEOF) or col in (None, -1):
+        tok = getattr(exc, "token", None)
+        if isinstance(exc, UnexpectedEOF) or col in (None, -1) or (tok is not None and tok.type == "$END"):
             col = len(text) + 1
             what = "unexpected end of formula"
         elif isinstance(exc, UnexpectedCharacters):

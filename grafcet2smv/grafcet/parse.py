@@ -89,7 +89,9 @@ def parse_expr(
         tree = _parser.parse(text)
     except UnexpectedInput as exc:
         col = getattr(exc, "column", None)
-        col = len(text) + 1 if col in (None, -1) else col
+        tok = getattr(exc, "token", None)
+        if col in (None, -1) or (tok is not None and tok.type == "$END"):
+            col = len(text) + 1
         raise _fail(text, int(col), f"cannot parse expression at column {col}", where) from None
 
     def boolean(t: Tree | Token) -> Expr:
