@@ -1,0 +1,1 @@
+"""Verifying many plans: discovery, sharding, the result cache, changed plans, worker processes."""
