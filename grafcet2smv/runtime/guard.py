@@ -1,0 +1,145 @@
+"""Return the runtime guard: fail-safe checks, facts, the rule engine, setpoints and notifications.
+
+Per tick: (1) a vehicle whose position is missing, not finite or stale is put in
+its fail-safe (stopped, or loitering for an airborne class) and reported; (2)
+the other vehicles' facts are built fresh; (3) the engine derives conclusions;
+(4) actuator conclusions become setpoints applied after the tick (the lowest
+Velocity wins; Loiter if any rule says so); (5) fault conclusions are compared
+with the previous tick and every rising and falling edge is notified.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+from .engine import Conclusion, Engine, TickResult
+from .facts import AreaShape, FactBuilder, VehicleState
+from .kb import KnowledgeBase
+from .notify import FALLING, RISING, Event, Notifier
+from .syntax import RuleSet
+
+FAILSAFE = "FailSafe"
+RULE_ERROR = "RuleError"
+
+
+@dataclass(frozen=True)
+class Setpoint:
+    """A command for one vehicle after a tick: a speed limit (m/s) and/or loiter."""
+
+    speed: float | None = None
+    loiter: bool = False
+    failsafe: bool = False
+
+
+@dataclass
+class GuardTick:
+    """The outcome of one guard tick."""
+
+    time: float
+    setpoints: dict[str, Setpoint]
+    kb: KnowledgeBase
+    result: TickResult
+    events: list[Event] = field(default_factory=list)
+    failsafe: dict[str, str] = field(default_factory=dict)
+
+
+def failsafe_reason(st: VehicleState, now: float, stale_after: float) -> str | None:
+    """Return why ``st`` cannot be trusted (missing, not finite, stale), or None."""
+    if st.position is None:
+        return "position missing"
+    if not all(math.isfinite(c) for c in (*st.position, st.speed, st.heading, st.stamp)):
+        return "position, speed or heading not finite"
+    if now - st.stamp > stale_after:
+        return f"position stale ({now - st.stamp:.2f} s old)"
+    return None
+
+
+class Guard:
+    """The geofence guards of a team: rules compiled once, run every tick."""
+
+    def __init__(
+        self,
+        ruleset: RuleSet,
+        areas: Sequence[AreaShape],
+        *,
+        horizon: float = 2.0,
+        stale_after: float = 0.5,
+        airborne: frozenset[str] = frozenset({"UAV"}),
+        notifier: Notifier | None = None,
+    ) -> None:
+        self.ruleset = ruleset
+        self.engine = Engine(ruleset)
+        self.facts = FactBuilder(list(areas), horizon)
+        self.stale_after = stale_after
+        self.airborne = airborne
+        self.notifier = notifier if notifier is not None else Notifier()
+        self.faults = ruleset.vocabulary.faults
+        self._active: dict[tuple[str, str, str, str], Event] = {}
+
+    def tick(self, now: float, states: Sequence[VehicleState]) -> GuardTick:
+        """Return the setpoints and events of one tick for the reported ``states``."""
+        setpoints: dict[str, Setpoint] = {}
+        failsafe: dict[str, str] = {}
+        trusted: list[VehicleState] = []
+        for st in states:
+            reason = failsafe_reason(st, now, self.stale_after)
+            if reason is None:
+                trusted.append(st)
+            else:
+                failsafe[st.id] = reason
+                setpoints[st.id] = Setpoint(0.0, st.kind in self.airborne, True)
+        kb = self.facts.build(trusted)
+        result = self.engine.run(kb)
+        by_id = {st.id: st for st in states}
+        for c in result.conclusions:
+            if c.predicate == "Velocity" and c.predicate in self.ruleset.vocabulary.actuators:
+                old = setpoints.get(c.subject, Setpoint())
+                if old.failsafe:
+                    continue
+                v = float(c.value) if isinstance(c.value, int | float) else 0.0
+                speed = v if old.speed is None else min(old.speed, v)
+                setpoints[c.subject] = Setpoint(max(speed, 0.0), old.loiter)
+            elif c.predicate == "Loiter" and c.value is True:
+                old = setpoints.get(c.subject, Setpoint())
+                if not old.failsafe:
+                    setpoints[c.subject] = Setpoint(old.speed, True)
+        active: dict[tuple[str, str, str, str], Event] = {}
+        for c in result.conclusions:
+            if c.predicate in self.faults:
+                key = (c.subject, c.predicate, c.rule, str(c.value))
+                if key not in active:
+                    active[key] = self._event(now, c, by_id.get(c.subject))
+        for vid, reason in failsafe.items():
+            st = by_id[vid]
+            pos = st.position if st.position and all(math.isfinite(x) for x in st.position) else None
+            active[(vid, FAILSAFE, "-", "")] = Event(now, vid, FAILSAFE, RISING, "-", reason, pos)
+        for f in result.failures:
+            active[("-", RULE_ERROR, f.rule, f.message)] = Event(now, "-", RULE_ERROR, RISING, f.rule, f.message)
+        events: list[Event] = []
+        for key, ev in active.items():
+            if key not in self._active:
+                events.append(ev)
+        for key, ev in self._active.items():
+            if key not in active:
+                st = by_id.get(ev.vehicle)
+                pos = st.position if st is not None and st.position is not None else ev.position
+                events.append(Event(now, ev.vehicle, ev.kind, FALLING, ev.rule, ev.message, pos, ev.area))
+        self._active = active
+        for ev in events:
+            self.notifier.emit(ev)
+        return GuardTick(now, setpoints, kb, result, events, failsafe)
+
+    def _event(self, now: float, c: Conclusion, st: VehicleState | None) -> Event:
+        area = next(
+            (v for _, v in c.bindings if isinstance(v, str) and v in self.facts._prepared),
+            None,
+        )
+        pos = st.position if st is not None else None
+        return Event(now, c.subject, c.predicate, RISING, c.rule, str(c.value), pos, area)
+
+    @property
+    def area_ids(self) -> frozenset[str]:
+        """Return the ids of the guarded areas."""
+        return frozenset(a.id for a in self.facts.areas)
