@@ -176,7 +176,7 @@ def locate(
     env_var: str | None = None,
     environ: Mapping[str, str] | None = None,
 ) -> str | None:
-    """Return the path of a binary: ``explicit``, else ``$env_var``, else the first of ``names`` on PATH.
+    """Return a binary path: ``explicit``, else ``$env_var``, else the first of ``names`` on PATH.
 
     An explicit path or environment value is returned as given when it names a
     file (so that ``run`` can report it as missing or not executable), and is

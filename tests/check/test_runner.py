@@ -26,7 +26,10 @@ def _alive(pid: int) -> bool:
 
 
 def test_output_exit_code_and_time() -> None:
-    r = run([PY, "-c", "import sys; print('out'); print('err', file=sys.stderr); sys.exit(3)"], timeout=20)
+    r = run(
+        [PY, "-c", "import sys; print('out'); print('err', file=sys.stderr); sys.exit(3)"],
+        timeout=20,
+    )
     assert r.returncode == 3
     assert r.stdout == "out\n" and r.stderr == "err\n"
     assert not r.ok and not r.timed_out and not r.missing and not r.error
@@ -99,7 +102,9 @@ def test_sigterm_ignored_then_sigkill() -> None:
 
 
 def test_large_output_is_bounded() -> None:
-    r = run([PY, "-c", "import sys; sys.stdout.write('x' * 3_000_000)"], timeout=30, max_output=100_000)
+    r = run(
+        [PY, "-c", "import sys; sys.stdout.write('x' * 3_000_000)"], timeout=30, max_output=100_000
+    )
     assert r.returncode == 0 and r.truncated
     assert len(r.stdout) == 100_000
     r2 = run([PY, "-c", "import sys; sys.stdout.write('y' * 3_000_000)"], timeout=30)
@@ -107,8 +112,11 @@ def test_large_output_is_bounded() -> None:
 
 
 def test_env_is_added_to_the_environment() -> None:
-    r = run([PY, "-c", "import os; print(os.environ['G2S_TEST'], 'PATH' in os.environ)"],
-            timeout=10, env={"G2S_TEST": "v"})
+    r = run(
+        [PY, "-c", "import os; print(os.environ['G2S_TEST'], 'PATH' in os.environ)"],
+        timeout=10,
+        env={"G2S_TEST": "v"},
+    )
     assert r.stdout.split() == ["v", "True"]
 
 

@@ -1,0 +1,167 @@
+"""Return what the external-tool backends (NuSMV/nuXmv, ITS-Tools) share.
+
+The exporters return a back-map from each identifier of the exported text to
+an ``Element(kind, name)`` of the GRAFCET, and one ``ExportedProperty`` per
+exported formula. The adapters only read those attributes, so they are typed
+here as protocols. A tool's valuation of its identifiers becomes a
+``TraceState`` through the back-map; several exported formulas of one query
+combine into one verdict, conservatively.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping, Sequence
+from typing import Protocol
+
+from ..ctl import syntax as s
+from .base import Query
+from .verdict import Result, Status, TraceState
+
+DEFAULT_TIMEOUT = 3600.0  # seconds, when the caller gives none: a model checker can run forever
+ERROR_FLAGS = ("conflict", "unstable", "range")
+
+
+class ElementLike(Protocol):
+    """What a back-map entry says: the kind of GRAFCET element and its name."""
+
+    @property
+    def kind(self) -> str: ...
+
+    @property
+    def name(self) -> str: ...
+
+
+class PropertyLike(Protocol):
+    """An exported formula: the query it comes from, its name and text, where and why not."""
+
+    @property
+    def query_id(self) -> str: ...
+
+    @property
+    def name(self) -> str: ...
+
+    @property
+    def text(self) -> str: ...
+
+    @property
+    def kind(self) -> str: ...
+
+    @property
+    def file(self) -> str: ...
+
+    @property
+    def refused(self) -> str: ...
+
+
+Value = bool | int | str
+
+
+def formula_text(q: Query) -> str:
+    """Return the query's formula in NuSMV notation."""
+    return s.to_text(q.formula) if q.formula is not None else q.text
+
+
+def uniform(
+    queries: Sequence[Query],
+    status: Status,
+    *,
+    backend: str,
+    assumption: str,
+    message: str,
+    time_s: float = 0.0,
+) -> list[Result]:
+    """Return one Result of the same status and message per query."""
+    return [
+        Result(q.id, formula_text(q), status, backend, assumption, time_s=time_s, message=message)
+        for q in queries
+    ]
+
+
+_RANK = {
+    Status.TOOL_ERROR: 0,
+    Status.MEMOUT: 1,
+    Status.TIMEOUT: 2,
+    Status.UNKNOWN: 3,
+    Status.UNSUPPORTED: 4,
+}
+
+
+def combine(statuses: Iterable[Status]) -> Status:
+    """Return the verdict of a conjunction of parts: VIOLATED if one is, HOLDS only if all are."""
+    parts = list(statuses)
+    if not parts:
+        return Status.TOOL_ERROR
+    if Status.VIOLATED in parts:
+        return Status.VIOLATED
+    if all(p is Status.HOLDS for p in parts):
+        return Status.HOLDS
+    return min((p for p in parts if p is not Status.HOLDS), key=lambda p: _RANK[p])
+
+
+def by_query(props: Iterable[PropertyLike]) -> dict[str, list[PropertyLike]]:
+    """Return the exported properties grouped by query id, in export order."""
+    out: dict[str, list[PropertyLike]] = {}
+    for p in props:
+        out.setdefault(p.query_id, []).append(p)
+    return out
+
+
+def needs_fairness(f: s.Formula) -> bool:
+    """Return True if ``f``'s truth can depend on justice constraints (AF, AU, EG; AG AF too).
+
+    Under the plan assumption every state has a fair continuation (spec §5:
+    inputs can always be true infinitely often), so EX/AX/EF/AG/EU keep their
+    meaning on fair paths; only the eventualities and EG change.
+    """
+    return any(isinstance(g, s.AF | s.AU | s.EG) for g in s.subformulas(f))
+
+
+def trace_state(
+    values: Mapping[str, Value],
+    inputs: Mapping[str, Value],
+    backmap: Mapping[str, ElementLike],
+) -> TraceState:
+    """Return a tool's valuation of exported identifiers as a GRAFCET TraceState.
+
+    Steps (kind "step") that are true are the active steps; "internal" values
+    are kept; "input" values (from the event, or from state copies of the
+    previous inputs) form the event; a true "flag" marks the error sink.
+    Outputs, transitions and auxiliary identifiers are not part of a state.
+    """
+    active: set[str] = set()
+    internal: dict[str, bool | int] = {}
+    event: dict[str, bool | int] = {}
+    error: str | None = None
+    for ident, value in values.items():
+        el = backmap.get(ident)
+        if el is None:
+            continue
+        if el.kind == "step" and _truth(value):
+            active.add(el.name)
+        elif el.kind == "internal" and not isinstance(value, str):
+            internal[el.name] = value
+        elif el.kind == "flag" and _truth(value):
+            kind = (
+                el.name if el.name in ERROR_FLAGS else "conflict" if el.name == "error" else el.name
+            )
+            error = kind if error is None else error
+        elif el.kind == "input" and not isinstance(value, str):
+            event.setdefault(el.name, value)
+    for ident, value in inputs.items():
+        el = backmap.get(ident)
+        if el is not None and el.kind == "input" and not isinstance(value, str):
+            event[el.name] = value
+    return TraceState(
+        frozenset(active),
+        tuple(sorted(internal.items())),
+        error,
+        tuple(sorted(event.items())),
+    )
+
+
+def _truth(value: Value) -> bool:
+    if isinstance(value, bool):
+        return value
+    if isinstance(value, int):
+        return value != 0
+    return value.upper() == "TRUE"

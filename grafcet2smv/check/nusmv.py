@@ -1,0 +1,559 @@
+"""Return verdicts of NuSMV or nuXmv (BDD-based CTL with FAIRNESS) on the SMV export.
+
+The path is: ``export_smv`` -> a temporary ``model.smv`` -> ``NuSMV model.smv``
+through ``check.runner.run`` -> ``parse_output`` (pure, tested on recorded
+NuSMV 2.5.4 outputs) -> one ``Result`` per query. In batch mode NuSMV checks
+the CTLSPECs in file order, then the INVARSPECs, then the LTLSPECs, and prints
+one ``-- specification|invariant TEXT is true|false`` line each, with a trace
+after a false one (text format: ``-> State: k.n <-`` blocks that print only
+the identifiers that changed, ``-> Input: k.n <-`` blocks, ``-- Loop starts
+here`` before a lasso's loop state). Verdicts are matched to the exported
+properties by that order *and* by text modulo NuSMV's re-parenthesisation; a
+verdict that is missing, out of place or unreadable is TOOL_ERROR, never HOLDS.
+
+The XML trace format (``show_traces -p 4``) needs the interactive shell; the
+text format carries the same states, so it is the one parsed here.
+"""
+
+from __future__ import annotations
+
+import re
+import tempfile
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ..errors import ExportError
+from .base import COMMANDS_FINISH, Availability, Capability, Query, Target
+from .external import (
+    DEFAULT_TIMEOUT,
+    ElementLike,
+    PropertyLike,
+    Value,
+    by_query,
+    combine,
+    formula_text,
+    trace_state,
+    uniform,
+)
+from .runner import RunResult, locate, run
+from .verdict import Result, Status, Trace, TraceState
+
+
+@dataclass(frozen=True)
+class Flavour:
+    """How to find and recognise one tool of the NuSMV family."""
+
+    tool: str  # as the banner prints it
+    programs: tuple[str, ...]  # names looked up on PATH
+    env_var: str
+
+
+FLAVOURS = {
+    "nusmv": Flavour("NuSMV", ("NuSMV", "nusmv"), "GRAFCET2SMV_NUSMV"),
+    "nuxmv": Flavour("nuXmv", ("nuXmv", "nuxmv"), "GRAFCET2SMV_NUXMV"),
+}
+
+# A model that every version accepts at once: running it prints the banner with
+# the version (NuSMV 2.5.4 has no -version option, see fixtures/VERSION.txt).
+PROBE_MODEL = "MODULE main\nVAR probe : boolean;\n"
+PROBE_TIMEOUT = 30.0
+
+# ---------------------------------------------------------------- output parsing
+
+_BANNER = re.compile(r"^\*\*\* This is (NuSMV|nuXmv) (\S+)", re.M)
+_VERDICT = re.compile(r"^-- (specification|invariant) (.*?)\s+is (true|false)\s*$")
+_STATE = re.compile(r"^-> State: (\d+)\.(\d+) <-\s*$")
+_INPUT = re.compile(r"^-> Input: (\d+)\.(\d+) <-\s*$")
+_ASSIGN = re.compile(r"^\s+(\S+) = (.*?)\s*$")
+_LOOP = "-- Loop starts here"
+_FILE_ERROR = re.compile(r"^file (\S+): line (\d+): (.*)$", re.M)
+_EMPTY_FAIR = re.compile(r"fair states set of the finite state machine is empty", re.I)
+_MEMOUT = re.compile(r"out of memory|unable to allocate|memory exhausted|std::bad_alloc", re.I)
+
+
+@dataclass(frozen=True)
+class SmvState:
+    """One state of a NuSMV trace: the full valuation, the inputs that led to it, a loop mark."""
+
+    label: str  # "1.3"
+    values: Mapping[str, Value]
+    inputs: Mapping[str, Value] = field(default_factory=dict)
+    loop: bool = False  # "-- Loop starts here" was printed before it
+
+
+@dataclass(frozen=True)
+class SmvTrace:
+    description: str
+    type: str
+    states: tuple[SmvState, ...]
+
+    @property
+    def loop_start(self) -> int | None:
+        """Return the index of the first state marked as a loop start (the fair loop), if any."""
+        return next((i for i, st in enumerate(self.states) if st.loop), None)
+
+
+@dataclass(frozen=True)
+class SmvVerdict:
+    kind: str  # "specification" | "invariant"
+    text: str  # the formula as NuSMV printed it
+    holds: bool
+    trace: SmvTrace | None = None
+    complete: bool = True  # False if the output ended before its trace could be seen whole
+
+
+@dataclass(frozen=True)
+class SmvOutput:
+    tool: str  # "NuSMV" | "nuXmv" | "" (no banner)
+    version: str
+    verdicts: tuple[SmvVerdict, ...]
+
+
+def parse_value(text: str) -> Value:
+    """Return a printed NuSMV value: TRUE/FALSE as bool, integers as int, anything else as text."""
+    if text == "TRUE":
+        return True
+    if text == "FALSE":
+        return False
+    if re.fullmatch(r"-?\d+", text):
+        return int(text)
+    return text
+
+
+def parse_banner(text: str) -> tuple[str, str] | None:
+    """Return (tool, version) from the ``*** This is NuSMV 2.5.4 (...)`` banner, if present."""
+    m = _BANNER.search(text)
+    return (m.group(1), m.group(2)) if m else None
+
+
+def parse_errors(stderr: str) -> list[str]:
+    """Return NuSMV's located error lines (``file F: line N: message``) from stderr."""
+    return [f"line {m.group(2)}: {m.group(3).strip()}" for m in _FILE_ERROR.finditer(stderr)]
+
+
+def _build_trace(
+    description: str, ttype: str, blocks: list[tuple[str, str, dict[str, Value], bool]]
+) -> SmvTrace:
+    values: dict[str, Value] = {}
+    inputs: dict[str, Value] = {}
+    states: list[SmvState] = []
+    pending_inputs: dict[str, Value] = {}
+    for kind, label, assigns, loop in blocks:
+        if kind == "input":
+            inputs.update(assigns)  # only changed inputs are printed
+            pending_inputs = dict(inputs)
+        else:
+            values.update(assigns)  # only changed identifiers are printed
+            states.append(SmvState(label, dict(values), pending_inputs, loop))
+            pending_inputs = {}
+    return SmvTrace(description, ttype, tuple(states))
+
+
+def parse_output(stdout: str) -> SmvOutput:
+    """Return the banner, every verdict line and the trace that follows each false verdict."""
+    banner = parse_banner(stdout)
+    verdicts: list[SmvVerdict] = []
+    current: dict[str, object] | None = None  # the verdict being read
+    blocks: list[tuple[str, str, dict[str, Value], bool]] = []
+    in_trace = False
+    loop_next = False
+
+    def flush(complete: bool) -> None:
+        nonlocal current, blocks, in_trace
+        if current is None:
+            return
+        trace = None
+        if in_trace:
+            trace = _build_trace(str(current["desc"]), str(current["type"]), blocks)
+        verdicts.append(
+            SmvVerdict(
+                str(current["kind"]),
+                str(current["text"]),
+                bool(current["holds"]),
+                trace,
+                complete,
+            )
+        )
+        current, blocks, in_trace = None, [], False
+
+    for line in stdout.splitlines():
+        m = _VERDICT.match(line)
+        if m:
+            flush(True)
+            text = re.sub(r"\s+IN\s+\S+$", "", m.group(2).strip())
+            current = {
+                "kind": m.group(1),
+                "text": text,
+                "holds": m.group(3) == "true",
+                "desc": "",
+                "type": "",
+            }
+            loop_next = False
+            continue
+        if current is None:
+            continue
+        if line.startswith("-- as demonstrated by"):
+            continue
+        if line.startswith("Trace Description:"):
+            current["desc"] = line.split(":", 1)[1].strip()
+            in_trace = True
+            continue
+        if line.startswith("Trace Type:"):
+            current["type"] = line.split(":", 1)[1].strip()
+            in_trace = True
+            continue
+        if not in_trace:
+            if line.strip():
+                flush(True)  # something else: the verdict stands, nothing follows it
+            continue
+        if line.strip() == _LOOP:
+            loop_next = True
+            continue
+        m = _STATE.match(line) or _INPUT.match(line)
+        if m:
+            kind = "state" if line.startswith("-> State") else "input"
+            blocks.append((kind, f"{m.group(1)}.{m.group(2)}", {}, loop_next and kind == "state"))
+            if kind == "state":
+                loop_next = False
+            continue
+        m = _ASSIGN.match(line)
+        if m and blocks:
+            blocks[-1][2][m.group(1)] = parse_value(m.group(2))
+            continue
+        if not line.strip():
+            continue
+        flush(True)  # the trace ended (e.g. an XML trace or the shell's next output)
+    flush(current is None or not in_trace or _trace_looks_whole(blocks))
+    tool, version = banner if banner else ("", "")
+    return SmvOutput(tool, version, tuple(verdicts))
+
+
+def _trace_looks_whole(blocks: list[tuple[str, str, dict[str, Value], bool]]) -> bool:
+    return bool(blocks) and blocks[-1][0] == "state"
+
+
+def normalise_spec(text: str) -> str:
+    """Return a formula text without spaces and brackets: NuSMV re-parenthesises what it prints."""
+    return re.sub(r"[\s()\[\]]", "", text)
+
+
+# ---------------------------------------------------------------- matching and traces
+
+
+_ORDER = {"CTLSPEC": 0, "SPEC": 0, "COMPUTE": 1, "INVARSPEC": 2, "LTLSPEC": 3, "PSLSPEC": 4}
+_PRINTED_AS = {
+    "CTLSPEC": "specification",
+    "SPEC": "specification",
+    "INVARSPEC": "invariant",
+    "LTLSPEC": "specification",
+    "PSLSPEC": "specification",
+}
+
+
+def expected_order(props: Sequence[PropertyLike]) -> list[PropertyLike]:
+    """Return the exported main-file properties in the order NuSMV's batch mode checks them."""
+    main = [p for p in props if not p.refused and p.file == ""]
+    return sorted(main, key=lambda p: _ORDER.get(p.kind.upper(), 9))  # stable: file order kept
+
+
+def match_verdicts(props: Sequence[PropertyLike], output: SmvOutput) -> dict[str, SmvVerdict | str]:
+    """Return, per exported property name, its verdict, or why none could be read (a message)."""
+    out: dict[str, SmvVerdict | str] = {}
+    order = expected_order(props)
+    for i, p in enumerate(order):
+        if i >= len(output.verdicts):
+            out[p.name] = "no verdict for it in the output"
+            continue
+        v = output.verdicts[i]
+        want_kind = _PRINTED_AS.get(p.kind.upper(), "specification")
+        if v.kind != want_kind or normalise_spec(v.text) != normalise_spec(p.text):
+            out[p.name] = (
+                f"verdict {i + 1} of the output is for {v.kind} {v.text!r},"
+                f" expected {want_kind} {p.text!r}"
+            )
+            continue
+        out[p.name] = v
+    return out
+
+
+def stable_indices(trace: SmvTrace, backmap: Mapping[str, ElementLike]) -> list[int]:
+    """Return the indices of the trace states that are states of the Kripke structure (§3).
+
+    The SMV export may encode the transient evolution of one event as several
+    NuSMV steps; it then exposes an auxiliary identifier ``stable`` (kind
+    "aux") that is TRUE exactly in stable situations and error sinks. Without
+    one, every NuSMV state is a stable situation (one step per event).
+    """
+    marker = next(
+        (i for i, el in backmap.items() if el.kind == "aux" and el.name == "stable"), None
+    )
+    if marker is None:
+        return list(range(len(trace.states)))
+    return [i for i, st in enumerate(trace.states) if st.values.get(marker) is True]
+
+
+def to_trace(trace: SmvTrace, backmap: Mapping[str, ElementLike], kind: str) -> Trace:
+    """Return a NuSMV trace as a Trace of stable states, with the event inputs of each.
+
+    The event that leads to a stable state is the input of the first NuSMV
+    step after the previous stable state (the inputs are held during a
+    transient evolution). A lasso's last NuSMV state repeats its loop state;
+    it is dropped when it maps to the same GRAFCET state, so that the path
+    continues at ``loop_start`` after the last state.
+    """
+    keep = stable_indices(trace, backmap)
+    states: list[TraceState] = []
+    for n, i in enumerate(keep):
+        st = trace.states[i]
+        first_after_prev = keep[n - 1] + 1 if n > 0 else i
+        inputs = trace.states[first_after_prev].inputs if n > 0 else {}
+        ts = trace_state(st.values, inputs, backmap)
+        states.append(ts)
+    loop = trace.loop_start
+    loop_start: int | None = None
+    if loop is not None:
+        loop_start = next((n for n, i in enumerate(keep) if i >= loop), None)
+        if (
+            loop_start is not None
+            and loop_start < len(states) - 1
+            and _same_state(states[-1], states[loop_start])
+        ):
+            states.pop()
+    return Trace(kind, tuple(states), loop_start)
+
+
+def _same_state(a: TraceState, b: TraceState) -> bool:
+    return a.active == b.active and a.values == b.values and a.error == b.error
+
+
+# ---------------------------------------------------------------- interpretation
+
+
+def command_line(binary: str, model_file: str, extra: Sequence[str] = ()) -> list[str]:
+    """Return the batch-mode command line: the binary, extra options, then the model file.
+
+    nuXmv's batch mode checks a finite-state model's CTLSPECs on BDDs like
+    NuSMV (``-int``/msat engines are for infinite domains), so both take the
+    same command line.
+    """
+    return [binary, *extra, model_file]
+
+
+def interpret(
+    rr: RunResult,
+    props: Sequence[PropertyLike],
+    backmap: Mapping[str, ElementLike],
+    queries: Sequence[Query],
+    *,
+    backend: str,
+    assumption: str,
+) -> list[Result]:
+    """Return one Result per query from a NuSMV run; anything not read as a verdict is not HOLDS."""
+
+    def every(status: Status, message: str) -> list[Result]:
+        return uniform(
+            queries,
+            status,
+            backend=backend,
+            assumption=assumption,
+            message=message,
+            time_s=rr.time_s,
+        )
+
+    if rr.missing:
+        return every(Status.TOOL_ERROR, f"{backend} not found: {rr.argv[0]}")
+    if rr.error:
+        return every(Status.TOOL_ERROR, f"{backend} could not start: {rr.error}")
+    output = parse_output(rr.stdout)
+    if not rr.timed_out and rr.returncode != 0:
+        located = parse_errors(rr.stderr)
+        status = Status.MEMOUT if _MEMOUT.search(rr.stderr + rr.stdout) else Status.TOOL_ERROR
+        what = "; ".join(located) if located else f"exit code {rr.returncode}"
+        return every(status, f"{backend} failed: {what}\n{rr.describe()}")
+    if _EMPTY_FAIR.search(rr.stdout + rr.stderr):
+        return every(
+            Status.UNKNOWN,
+            f"{backend}: the fair states set is empty; its verdicts cannot be trusted",
+        )
+    matched = match_verdicts(props, output)
+    if rr.timed_out:  # verdicts printed before the kill stand; the others timed out
+        cut = f"{backend} timed out after {rr.time_s:.1f} s"
+    elif rr.truncated:
+        cut = f"{backend}'s output was cut at its size limit"
+    else:
+        cut = ""
+    # the last verdict before a kill or a cut may have lost the end of its trace
+    suspect = output.verdicts[-1] if cut and output.verdicts else None
+    groups = by_query(props)
+    results: list[Result] = []
+    for q in queries:
+        parts = groups.get(q.id, [])
+        results.append(
+            _query_result(q, parts, matched, backmap, rr, cut, suspect, backend, assumption)
+        )
+    return results
+
+
+def _query_result(
+    q: Query,
+    parts: list[PropertyLike],
+    matched: Mapping[str, SmvVerdict | str],
+    backmap: Mapping[str, ElementLike],
+    rr: RunResult,
+    cut: str,
+    suspect: SmvVerdict | None,
+    backend: str,
+    assumption: str,
+) -> Result:
+    def result(status: Status, message: str = "", trace: Trace | None = None) -> Result:
+        return Result(
+            q.id,
+            formula_text(q),
+            status,
+            backend,
+            assumption,
+            time_s=rr.time_s,
+            trace=trace,
+            message=message,
+            extra={"exported": [p.name for p in parts]},
+        )
+
+    if not parts:
+        return result(Status.UNSUPPORTED, "the SMV export has no formula for this query")
+    refused = [p.refused for p in parts if p.refused]
+    if refused:
+        return result(Status.UNSUPPORTED, "; ".join(refused))
+    statuses: list[Status] = []
+    messages: list[str] = []
+    trace: Trace | None = None
+    for p in parts:
+        got = matched.get(p.name, "not exported to the main SMV file")
+        if isinstance(got, str):
+            if cut:
+                statuses.append(Status.TIMEOUT if rr.timed_out else Status.UNKNOWN)
+                messages.append(cut)
+            else:
+                statuses.append(Status.TOOL_ERROR)
+                messages.append(f"{p.name}: {got}\n{rr.describe()}")
+            continue
+        statuses.append(Status.HOLDS if got.holds else Status.VIOLATED)
+        if not got.holds and trace is None and got.trace is not None:
+            # NuSMV always shows why the formula is false: a counterexample
+            trace = to_trace(got.trace, backmap, "counterexample")
+            if not got.complete or got is suspect:
+                messages.append("the trace may be cut short: the output ended inside it")
+    status = combine(statuses)
+    if status is Status.VIOLATED and trace is None:
+        messages.append(f"{backend} printed no trace")
+    return result(
+        status, "; ".join(dict.fromkeys(messages)), trace if status is Status.VIOLATED else None
+    )
+
+
+# ---------------------------------------------------------------- the backend
+
+
+class NuSMVChecker:
+    """The NuSMV / nuXmv backend: BDD-based fair CTL and invariants on the SMV export."""
+
+    capabilities = frozenset(
+        {
+            Capability.CTL,
+            Capability.INVARIANT,
+            Capability.REACHABILITY,
+            Capability.FAIRNESS,
+            Capability.INTEGERS,
+            Capability.EDGES,
+            Capability.TRACES,
+        }
+    )
+
+    def __init__(
+        self,
+        flavour: str = "nusmv",
+        path: str | None = None,
+        *,
+        nusmv: str | None = None,
+        nuxmv: str | None = None,
+        extra_args: Sequence[str] = (),
+        keep_dir: str | None = None,
+    ) -> None:
+        if flavour not in FLAVOURS:
+            raise ValueError(f"unknown NuSMV flavour {flavour!r}; known: {', '.join(FLAVOURS)}")
+        self.flavour = flavour
+        self.name = flavour
+        self.spec = FLAVOURS[flavour]
+        self.explicit = path or (nusmv if flavour == "nusmv" else nuxmv)
+        self.extra_args = tuple(extra_args)
+        self.keep_dir = keep_dir
+
+    def binary(self) -> str | None:
+        """Return the binary to run: --nusmv/--nuxmv PATH, else $GRAFCET2SMV_NU(X)SMV, else PATH."""
+        return locate(self.spec.programs, explicit=self.explicit, env_var=self.spec.env_var)
+
+    def available(self) -> Availability:
+        """Return whether the binary runs, with the version its banner prints."""
+        binary = self.binary()
+        if binary is None:
+            return Availability(
+                False,
+                message=f"{self.spec.tool} not found (use --{self.flavour} PATH,"
+                f" ${self.spec.env_var} or PATH)",
+            )
+        with tempfile.TemporaryDirectory(prefix="grafcet2smv-probe-") as d:
+            (Path(d) / "probe.smv").write_text(PROBE_MODEL, encoding="utf-8")
+            rr = run(command_line(binary, "probe.smv"), timeout=PROBE_TIMEOUT, cwd=d)
+        if rr.missing or rr.error:
+            return Availability(False, path=binary, message=rr.describe())
+        banner = parse_banner(rr.stdout) or parse_banner(rr.stderr)
+        if banner is None:
+            return Availability(
+                False, path=binary, message=f"no NuSMV banner in its output\n{rr.describe()}"
+            )
+        tool, version = banner
+        note = "" if tool == self.spec.tool else f"this binary is {tool}, not {self.spec.tool}"
+        return Availability(
+            rr.returncode == 0,
+            version=f"{tool} {version}",
+            path=binary,
+            message=note or ("" if rr.returncode == 0 else rr.describe()),
+        )
+
+    def check(
+        self,
+        target: Target,
+        queries: Sequence[Query],
+        *,
+        assumption: str = COMMANDS_FINISH,
+        timeout: float | None = None,
+    ) -> list[Result]:
+        """Return one Result per query, in order; a tool failure is a verdict, not an exception."""
+        from ..export.smv import export_smv
+
+        def every(status: Status, message: str) -> list[Result]:
+            return uniform(
+                queries, status, backend=self.name, assumption=assumption, message=message
+            )
+
+        try:
+            export = export_smv(target, queries, assumption, flavour=self.flavour)
+        except ExportError as exc:
+            return every(Status.UNSUPPORTED, f"SMV export: {exc}")
+        binary = self.binary()
+        if binary is None:
+            return every(Status.TOOL_ERROR, self.available().message)
+        with tempfile.TemporaryDirectory(prefix="grafcet2smv-smv-") as tmp:
+            d = Path(self.keep_dir) if self.keep_dir else Path(tmp)
+            d.mkdir(parents=True, exist_ok=True)
+            (d / "model.smv").write_text(export.text, encoding="utf-8")
+            for suffix, text in export.companions.items():
+                (d / f"model{suffix}").write_text(text, encoding="utf-8")
+            rr = run(
+                command_line(binary, "model.smv", self.extra_args),
+                timeout=DEFAULT_TIMEOUT if timeout is None else timeout,
+                cwd=d,
+            )
+        return interpret(
+            rr, export.properties, export.backmap, queries, backend=self.name, assumption=assumption
+        )
