@@ -1,0 +1,5 @@
+repos:
+  - repo: https://github.com/grafcet2smv/grafcet2smv
+    rev: main
+    hooks:
+      - id: grafcet2smv-verify
