@@ -1,0 +1,132 @@
+"""Return the instances of a library's patterns for one plan: titles and CTL formulas rendered, parsed, resolved.
+
+Templates are rendered in a Jinja ``SandboxedEnvironment`` (a pattern file is
+data, not code) with ``StrictUndefined``; every id reaches the formula through
+the CTL syntax's own quoting (filters ``q``, ``active``, ``done``, ``ended``,
+``waiting``, ``cond``), so an id such as ``x; y`` stays one atom argument.
+Templates may import macros from the library folder, e.g. the Dwyer patterns:
+``{% import "dwyer.jinja" as dw %}``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass
+from pathlib import Path
+
+from jinja2 import FileSystemLoader, StrictUndefined, TemplateError
+from jinja2.sandbox import SandboxedEnvironment
+
+from ..ctl import syntax as s
+from ..ctl.parser import parse_ctl
+from ..ctl.resolve import resolve
+from ..errors import FormulaError, InputError
+from ..transform.plan_to_grafcet import PlanGrafcet
+from .load import Library, LoadedPattern
+from .select import Binding, bindings
+
+
+def quote(ident: object) -> str:
+    """Return an id as a CTL atom argument (quoted when it is not a plain name)."""
+    return s.to_text(s.Call("f", str(ident)))[2:-1]
+
+
+def _atom(func: str) -> object:
+    return lambda ident: f"{func}({quote(ident)})"
+
+
+def _join(op: str) -> object:
+    def join(items: Iterable[object]) -> str:
+        parts = [str(i) for i in items]
+        if not parts:
+            return "TRUE" if op == "&" else "FALSE"
+        return parts[0] if len(parts) == 1 else "(" + f" {op} ".join(parts) + ")"
+
+    return join
+
+
+def environment(folder: Path | None) -> SandboxedEnvironment:
+    """Return the sandboxed Jinja environment that renders pattern templates."""
+    env = SandboxedEnvironment(
+        loader=FileSystemLoader(str(folder)) if folder else None,
+        undefined=StrictUndefined,
+        autoescape=False,
+        keep_trailing_newline=False,
+    )
+    env.filters.update(
+        q=quote,
+        active=_atom("active"),
+        done=_atom("done"),
+        ended=_atom("ended"),
+        waiting=_atom("waiting"),
+        cond=_atom("var"),
+        conj=_join("&"),
+        disj=_join("|"),
+    )
+    return env
+
+
+@dataclass(frozen=True)
+class Instance:
+    """A pattern instantiated for one binding of one plan."""
+
+    id: str
+    pattern: LoadedPattern
+    title: str
+    binding: Binding
+    text: str | None = None  # the rendered CTL formula (ctl patterns)
+    parsed: s.Formula | None = None  # as written (atoms unresolved)
+    formula: s.Formula | None = None  # resolved against the plan's GRAFCET
+
+    @property
+    def kind(self) -> str:
+        return self.pattern.pattern.kind
+
+    @property
+    def assume(self) -> str:
+        return self.pattern.pattern.assume
+
+
+def instance_id(pattern_id: str, key: tuple[str, ...]) -> str:
+    """Return the id of an instance, e.g. ``no-shared-place[ugv_to_handover,uav_to_handover]``."""
+    return f"{pattern_id}[{','.join(key)}]" if key else pattern_id
+
+
+def render(env: SandboxedEnvironment, lp: LoadedPattern, field: str, template: str, ctx: dict[str, object]) -> str:
+    """Return a template of a pattern rendered, or raise an InputError at its line in the pattern file."""
+    try:
+        return " ".join(env.from_string(template).render(**ctx).split())
+    except TemplateError as exc:
+        line = lp.line_of([field])
+        raise InputError(f"{field}: template error: {exc}", source=str(lp.path), line=line) from None
+
+
+def instantiate_pattern(lp: LoadedPattern, library: Library, pg: PlanGrafcet, env: SandboxedEnvironment | None = None) -> list[Instance]:
+    """Return the instances of one pattern for a plan."""
+    env = env or environment(library.folder)
+    p = lp.pattern
+    out = []
+    for b in bindings(p.select, pg.plan, library.vocabulary):
+        ctx = {**b.context, "plan_name": pg.plan.name or ""}
+        title = render(env, lp, "title", p.title, ctx)
+        iid = instance_id(p.id, b.key)
+        if p.formula is None:
+            out.append(Instance(iid, lp, title, b))
+            continue
+        text = render(env, lp, "formula", p.formula, ctx)
+        try:
+            parsed = parse_ctl(text)
+            resolved = resolve(parsed, pg.grafcet, pg.trace)
+        except FormulaError as exc:
+            raise InputError(
+                f"formula of {iid} ({text!r}): {exc.message}", source=str(lp.path), line=lp.line_of(["formula"])
+            ) from None
+        out.append(Instance(iid, lp, title, b, text, parsed, resolved))
+    return out
+
+
+def instantiate(library: Library, pg: PlanGrafcet, selected: Iterable[LoadedPattern] | None = None) -> list[Instance]:
+    """Return the instances of the selected patterns (default: the library's default set) for a plan."""
+    env = environment(library.folder)
+    chosen = list(selected) if selected is not None else [lp for lp in library.patterns if lp.pattern.default]
+    return [i for lp in chosen for i in instantiate_pattern(lp, library, pg, env)]

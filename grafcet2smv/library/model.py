@@ -1,0 +1,122 @@
+"""Return the typed, frozen form of the property library's data: patterns and the vocabulary.
+
+A pattern file (YAML) says what to check (``kind``), for which commands or
+pairs of commands (``select``), how (a CTL ``formula`` template, a structural
+``check``, or a static ``analysis``), under which assumption, how severe a
+violation is, why it matters, and small example plans with expected verdicts.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+Scope = Literal["plan", "mission", "command", "condition", "pair"]
+Relation = Literal[
+    "different-vehicles",  # the two commands belong to missions of different vehicles
+    "same-mission",  # the two commands belong to one mission
+    "second-after-first",  # same mission, the second comes later than the first
+    "same-object",  # both carry the same ``object`` parameter
+    "same-place",  # motion targets of different vehicles at the same place (see docs/properties.md)
+]
+Verdict = Literal["holds", "violated"]
+PATTERN_ID = r"^[a-z0-9][a-z0-9.-]*$"
+
+
+class _Frozen(BaseModel):
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+
+class CommandFilter(_Frozen):
+    """Which commands a selector takes: by category and/or by command name (empty: any)."""
+
+    category: tuple[str, ...] = ()
+    command: tuple[str, ...] = ()
+
+
+class Selector(_Frozen):
+    """Which parts of a plan a pattern is instantiated for."""
+
+    scope: Scope
+    category: tuple[str, ...] = ()  # scope command
+    command: tuple[str, ...] = ()  # scope command
+    first: CommandFilter | None = None  # scope pair
+    second: CommandFilter | None = None  # scope pair
+    relation: tuple[Relation, ...] = ()  # scope pair
+
+    @model_validator(mode="after")
+    def _shape(self) -> Selector:
+        if self.scope == "pair":
+            if self.first is None or self.second is None:
+                raise ValueError("a pair selector needs 'first' and 'second'")
+            if self.category or self.command:
+                raise ValueError("a pair selector filters with 'first' and 'second', not 'category'/'command'")
+        else:
+            if self.first is not None or self.second is not None or self.relation:
+                raise ValueError(f"'first', 'second' and 'relation' are for scope 'pair', not {self.scope!r}")
+            if self.scope != "command" and (self.category or self.command):
+                raise ValueError(f"'category' and 'command' filter scope 'command', not {self.scope!r}")
+        return self
+
+
+class StructuralCheck(_Frozen):
+    """A graph search on the GRAFCET: what to look for from a mission's or a command's step."""
+
+    name: Literal["first-command", "last-command", "followed-by", "contains"]
+    category: str | None = None  # first-command, last-command, followed-by (the category to reach)
+    categories: tuple[str, ...] = ()  # contains
+    same_object: bool = False  # followed-by
+
+    @model_validator(mode="after")
+    def _shape(self) -> StructuralCheck:
+        if self.name == "contains":
+            if not self.categories:
+                raise ValueError("check 'contains' needs 'categories'")
+        elif self.category is None:
+            raise ValueError(f"check {self.name!r} needs 'category'")
+        return self
+
+
+class Example(_Frozen):
+    """A small plan (inline, or a file next to the pattern) and the verdict the pattern must give."""
+
+    name: str
+    plan: dict[str, Any] | str
+    expect: Verdict | dict[str, Verdict]
+    assume: Literal["commands-finish", "none"] | None = None
+
+
+class Pattern(_Frozen):
+    """One property pattern of the library."""
+
+    id: str = Field(pattern=PATTERN_ID)
+    title: str
+    description: str = ""
+    kind: Literal["structural", "ctl", "static"]
+    select: Selector
+    formula: str | None = None  # ctl: a Jinja template of a CTL formula over plan atoms
+    check: StructuralCheck | None = None  # structural
+    analysis: Literal["deadlock"] | None = None  # static
+    assume: Literal["commands-finish", "none"] = "commands-finish"
+    severity: Literal["error", "warning", "note"] = "error"
+    rationale: str
+    default: bool = True  # part of the default set that ``verify`` checks
+    references: tuple[str, ...] = ()
+    examples: tuple[Example, ...] = ()
+
+    @model_validator(mode="after")
+    def _kind(self) -> Pattern:
+        need = {"ctl": "formula", "structural": "check", "static": "analysis"}[self.kind]
+        if getattr(self, need) is None:
+            raise ValueError(f"a {self.kind!r} pattern needs {need!r}")
+        for other in {"formula", "check", "analysis"} - {need}:
+            if getattr(self, other) is not None:
+                raise ValueError(f"{other!r} does not belong in a {self.kind!r} pattern")
+        return self
+
+
+class VocabularyFile(_Frozen):
+    """The command vocabulary: category -> command names."""
+
+    categories: dict[str, tuple[str, ...]]
