@@ -1,0 +1,166 @@
+"""Return the embedded symbolic checker: fair CTL on BDDs of a GRAFCET's event semantics (the default backend)."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+
+from ...ctl import syntax as s
+from ..base import COMMANDS_FINISH, Availability, Capability, Query, Target, justice_for
+from ..verdict import Result, Status, Trace
+from .bdd import BACKEND
+from .clock import Clock, Timeout
+from .encoding import EncodingError, encode
+from .fixpoint import Evaluator
+from .model import SymbolicModel, build_model
+from .witness import Path, Witnesses
+
+NAME = "embedded"
+
+
+class EmbeddedChecker:
+    """Symbolic fair-CTL model checking with ``dd`` (CUDD when available)."""
+
+    name = NAME
+    capabilities = frozenset(
+        {
+            Capability.CTL,
+            Capability.INVARIANT,
+            Capability.REACHABILITY,
+            Capability.FAIRNESS,
+            Capability.INTEGERS,
+            Capability.EDGES,
+            Capability.TRACES,
+        }
+    )
+
+    def __init__(self, *, reachability: bool = True, traces: bool = True) -> None:
+        self.reachability = reachability
+        self.traces = traces
+
+    def available(self) -> Availability:
+        """Return found: the checker is in-process; the version names the BDD package."""
+        return Availability(True, version=BACKEND, path="(in-process)")
+
+    def check(
+        self,
+        target: Target,
+        queries: Sequence[Query],
+        *,
+        assumption: str = COMMANDS_FINISH,
+        timeout: float | None = None,
+    ) -> list[Result]:
+        """Return one Result per query; TIMEOUT/MEMOUT/UNSUPPORTED are verdicts, not exceptions."""
+        clock = Clock(timeout)
+        justice = justice_for(target, assumption)
+        results: list[Result] = []
+        model: SymbolicModel | None = None
+        ev: Evaluator | None = None
+        try:
+            enc = encode(target.grafcet)
+            model = build_model(enc, justice, clock)
+            universe = model.reachable() if self.reachability else enc.bdd.true
+            ev = Evaluator(model, universe)
+        except EncodingError as exc:
+            return [
+                self._result(q, Status.UNSUPPORTED, assumption, clock, message=str(exc))
+                for q in queries
+            ]
+        except Timeout as exc:
+            return [
+                self._result(
+                    q, Status.TIMEOUT, assumption, clock, message=f"building the model: {exc}"
+                )
+                for q in queries
+            ]
+        except MemoryError:
+            return [
+                self._result(
+                    q, Status.MEMOUT, assumption, clock, message="out of memory building the model"
+                )
+                for q in queries
+            ]
+        states = model.count(model.reach) if model.reach is not None else None
+        for q in queries:
+            t0 = time.monotonic()
+            try:
+                results.append(self._one(ev, q, assumption, states, t0))
+            except Timeout as exc:
+                results.append(
+                    self._result(q, Status.TIMEOUT, assumption, clock, message=str(exc), t0=t0)
+                )
+            except MemoryError:
+                results.append(
+                    self._result(
+                        q, Status.MEMOUT, assumption, clock, message="out of memory", t0=t0
+                    )
+                )
+        return results
+
+    def _one(
+        self, ev: Evaluator, q: Query, assumption: str, states: int | None, t0: float
+    ) -> Result:
+        enc = ev.model.enc
+        sat = ev.sat(q.formula)
+        init = _assignment(enc)
+        holds = bool(ev.bdd.let(init, sat) == ev.bdd.true)
+        status = Status.HOLDS if holds else Status.VIOLATED
+        trace = None
+        if self.traces:
+            universal = s.is_universal_top(q.formula)
+            if status is Status.VIOLATED and universal:
+                trace = self._trace(ev, init, s.Not(q.formula), "counterexample")
+            elif status is Status.HOLDS and not universal:
+                trace = self._trace(ev, init, q.formula, "witness")
+        return Result(
+            property=q.id,
+            formula=q.text or s.to_text(q.formula),
+            status=status,
+            backend=NAME,
+            assumption=assumption,
+            time_s=time.monotonic() - t0,
+            states=states,
+            trace=trace,
+            extra={"micro_step_compositions": ev.model.evolution.iterations},
+        )
+
+    def _trace(self, ev: Evaluator, init: dict[str, bool], f: s.Formula, kind: str) -> Trace:
+        w = Witnesses(ev)
+        path = Path(init)
+        w.explain(path, f)
+        enc = ev.model.enc
+        states = [enc.decode(init)] + [enc.decode(st, ins) for ins, st in path.steps]
+        return Trace(kind, tuple(states), path.loop_start)
+
+    @staticmethod
+    def _result(
+        q: Query,
+        status: Status,
+        assumption: str,
+        clock: Clock,
+        message: str = "",
+        t0: float | None = None,
+    ) -> Result:
+        return Result(
+            property=q.id,
+            formula=q.text or s.to_text(q.formula),
+            status=status,
+            backend=NAME,
+            assumption=assumption,
+            time_s=time.monotonic() - (t0 if t0 is not None else clock.start),
+            message=message,
+        )
+
+
+def _assignment(enc):  # type: ignore[no-untyped-def]
+    """Return the initial state as a full assignment of the state bits."""
+    bdd = enc.bdd
+    u = enc.initial
+    out: dict[str, bool] = {}
+    for b in enc.state_bits:
+        low = bdd.let({b: False}, u)
+        if low != bdd.false:
+            out[b], u = False, low
+        else:
+            out[b], u = True, bdd.let({b: True}, u)
+    return out

@@ -1,0 +1,316 @@
+"""Return the Boolean encoding of a GRAFCET's Kripke structure for the embedded checker.
+
+State bits: one per step (X_s), one per Boolean internal variable, a binary
+code per bounded integer, the previous value of each input whose edge is read
+(spec §3: a state holds the inputs of the last event where edges need them),
+and three error bits (conflict-or-range, range, unstable). Input bits belong to
+events, not states. The variable order keeps each step next to the internal
+variables its actions write and the inputs its downstream transitions read, so
+a plan's mission is one contiguous block; each state bit is followed by its
+primed copy (used only for forward images).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from functools import cached_property
+
+from ...grafcet.expr import (
+    Add,
+    And,
+    Cmp,
+    Const,
+    Expr,
+    Falling,
+    IntConst,
+    IntExpr,
+    IntVar,
+    Not,
+    Or,
+    Rising,
+    StepVar,
+    Sub,
+    Var,
+    edge_inputs,
+    variables,
+)
+from ...grafcet.model import Grafcet, VarKind
+from ...grafcet.semantics import CONFLICT, RANGE, UNSTABLE
+from ..verdict import TraceState
+from .bdd import Manager, Node, new_manager
+
+ERR_CONFLICT, ERR_RANGE, ERR_UNSTABLE = "E.conflict", "E.range", "E.unstable"
+
+
+class EncodingError(ValueError):
+    """A model feature the encoding cannot represent (reported as UNSUPPORTED)."""
+
+
+@dataclass
+class Encoding:
+    """The BDD variables of a GRAFCET and how to read them back."""
+
+    bdd: Manager
+    grafcet: Grafcet
+    steps: dict[str, str]
+    bools: dict[str, str]
+    ints: dict[str, tuple[int, int, tuple[str, ...]]]  # name -> (lo, hi, bits LSB first)
+    inputs: dict[str, str]
+    prevs: dict[str, str]
+    state_bits: tuple[str, ...]
+    input_bits: tuple[str, ...]
+    primed: dict[str, str] = field(default_factory=dict)
+
+    def var(self, bit: str) -> Node:
+        return self.bdd.var(bit)
+
+    @cached_property
+    def situation_bits(self) -> tuple[str, ...]:
+        """Return the bits a micro-step changes: steps and internal variables."""
+        ints = [b for _, _, bits in self.ints.values() for b in bits]
+        return (*self.steps.values(), *self.bools.values(), *ints)
+
+    @cached_property
+    def error(self) -> Node:
+        return self.var(ERR_CONFLICT) | self.var(ERR_UNSTABLE)
+
+    @cached_property
+    def outputs(self) -> dict[str, Node]:
+        """Return each output as a function of the state (its continuous actions)."""
+        out = {v.name: self.bdd.false for v in self.grafcet.outputs}
+        for a in self.grafcet.continuous_actions:
+            out[a.output] = out[a.output] | (
+                self.var(self.steps[a.step]) & self.bool_of(a.condition)
+            )
+        return out
+
+    @cached_property
+    def initial(self) -> Node:
+        """Return the initial state: X = S0, internals at their initial values, no error."""
+        g = self.grafcet
+        assignment: dict[str, bool] = {b: False for b in self.state_bits}
+        for s, bit in self.steps.items():
+            assignment[bit] = s in g.initial_steps
+        for v in g.internals:
+            if v.name in self.bools:
+                assignment[self.bools[v.name]] = bool(v.init)
+            else:
+                assignment.update(self.int_code(v.name, int(v.init)))
+        return self.bdd.cube(assignment)
+
+    def int_code(self, name: str, value: int) -> dict[str, bool]:
+        """Return the bit assignment of an integer value."""
+        lo, _, bits = self.ints[name]
+        code = value - lo
+        return {b: bool((code >> j) & 1) for j, b in enumerate(bits)}
+
+    def int_values(self, name: str) -> dict[int, Node]:
+        """Return, for each value of an integer variable, the states where it has that value."""
+        lo, hi, bits = self.ints[name]
+        return (
+            {k: self.bdd.cube(self.int_code(name, k)) for k in range(lo, hi + 1)}
+            if bits
+            else {lo: self.bdd.true}
+        )
+
+    def bool_of(self, e: Expr) -> Node:
+        """Return the BDD of a Boolean expression over state and input bits."""
+        bdd = self.bdd
+        if isinstance(e, Const):
+            return bdd.true if e.value else bdd.false
+        if isinstance(e, StepVar):
+            return self.var(self.steps[e.step])
+        if isinstance(e, Var):
+            if e.name in self.inputs:
+                return self.var(self.inputs[e.name])
+            if e.name in self.bools:
+                return self.var(self.bools[e.name])
+            if e.name in self.outputs:
+                return self.outputs[e.name]
+            raise EncodingError(f"{e.name!r} is not a Boolean variable of the model")
+        if isinstance(e, Rising | Falling):
+            now, before = self.var(self.inputs[e.name]), self.var(self.prevs[e.name])
+            return now & ~before if isinstance(e, Rising) else before & ~now
+        if isinstance(e, Not):
+            return ~self.bool_of(e.arg)
+        if isinstance(e, And):
+            acc = bdd.true
+            for a in e.args:
+                acc &= self.bool_of(a)
+            return acc
+        if isinstance(e, Or):
+            acc = bdd.false
+            for a in e.args:
+                acc |= self.bool_of(a)
+            return acc
+        if isinstance(e, Cmp):
+            ops = {
+                "=": int.__eq__,
+                "!=": int.__ne__,
+                "<": int.__lt__,
+                "<=": int.__le__,
+                ">": int.__gt__,
+                ">=": int.__ge__,
+            }
+            op = ops[e.op]
+            left, right = self.int_of(e.left), self.int_of(e.right)
+            acc = bdd.false
+            for x, u in left.items():
+                for y, v in right.items():
+                    if op(x, y):
+                        acc |= u & v
+            return acc
+        raise TypeError(f"not a Boolean expression: {e!r}")
+
+    def int_of(self, e: IntExpr) -> dict[int, Node]:
+        """Return an integer term as a map value -> the BDD where the term has that value."""
+        if isinstance(e, IntConst):
+            return {e.value: self.bdd.true}
+        if isinstance(e, IntVar):
+            if e.name not in self.ints:
+                raise EncodingError(f"{e.name!r} is not an integer internal variable")
+            return self.int_values(e.name)
+        if isinstance(e, Add | Sub):
+            left, right = self.int_of(e.left), self.int_of(e.right)
+            out: dict[int, Node] = {}
+            for x, u in left.items():
+                for y, v in right.items():
+                    k = x + y if isinstance(e, Add) else x - y
+                    out[k] = out.get(k, self.bdd.false) | (u & v)
+            return out
+        raise TypeError(f"not an integer term: {e!r}")
+
+    def decode(
+        self, assignment: Mapping[str, bool], inputs: Mapping[str, bool] | None = None
+    ) -> TraceState:
+        """Return the trace state of a concrete assignment of the state bits (and the event's inputs)."""
+        g = self.grafcet
+        active = frozenset(s for s, b in self.steps.items() if assignment.get(b, False))
+        values: list[tuple[str, bool | int]] = []
+        for v in g.internals:
+            if v.name in self.bools:
+                values.append((v.name, bool(assignment.get(self.bools[v.name], False))))
+            else:
+                lo, _, bits = self.ints[v.name]
+                values.append(
+                    (
+                        v.name,
+                        lo + sum(1 << j for j, b in enumerate(bits) if assignment.get(b, False)),
+                    )
+                )
+        error = None
+        if assignment.get(ERR_UNSTABLE):
+            error = UNSTABLE
+        elif assignment.get(ERR_RANGE):
+            error = RANGE
+        elif assignment.get(ERR_CONFLICT):
+            error = CONFLICT
+        ins = (
+            tuple((n, bool(inputs.get(b, False))) for n, b in self.inputs.items())
+            if inputs is not None
+            else ()
+        )
+        return TraceState(active, tuple(values), error, ins)
+
+
+def _order(g: Grafcet) -> list[tuple[str, str]]:
+    """Return (kind, name) in BDD order: each step, then what it writes, then what its exits read."""
+    placed: set[tuple[str, str]] = set()
+    order: list[tuple[str, str]] = []
+    edges = {n for t in g.transitions for n in edge_inputs(t.receptivity)} | {
+        n
+        for a in g.stored_actions
+        for n in edge_inputs(a.value)  # type: ignore[arg-type]
+    }
+    kinds = {v.name: v.kind for v in g.variables}
+
+    def put(kind: str, name: str) -> None:
+        if (kind, name) not in placed:
+            placed.add((kind, name))
+            order.append((kind, name))
+            if kind == "input" and name in edges:
+                put("prev", name)
+
+    for s in g.steps:
+        put("step", s.name)
+        for a in g.stored_actions:
+            if a.step == s.name:
+                put("internal", a.variable)
+        read: set[str] = set()
+        for t in g.downstream(s.name):
+            read |= variables(t.receptivity)
+        for a in g.stored_actions:
+            if a.step == s.name:
+                read |= variables(a.value)
+        for v in g.variables:  # declaration order, deterministic
+            if v.name in read and kinds[v.name] == VarKind.INPUT:
+                put("input", v.name)
+    for v in g.variables:
+        if v.kind == VarKind.INTERNAL:
+            put("internal", v.name)
+        elif v.kind == VarKind.INPUT:
+            put("input", v.name)
+    return order
+
+
+def encode(g: Grafcet, bdd: Manager | None = None) -> Encoding:
+    """Return the encoding of ``g`` with its BDD variables declared in a good order."""
+    bdd = bdd if bdd is not None else new_manager()
+    steps: dict[str, str] = {}
+    bools: dict[str, str] = {}
+    ints: dict[str, tuple[int, int, tuple[str, ...]]] = {}
+    inputs: dict[str, str] = {}
+    prevs: dict[str, str] = {}
+    state_bits: list[str] = [ERR_CONFLICT, ERR_RANGE, ERR_UNSTABLE]
+    declared: list[str] = []
+    for kind, name in _order(g):
+        if kind == "step":
+            steps[name] = f"X.{name}"
+            state_bits.append(steps[name])
+        elif kind == "internal":
+            decl = g.variable_by_name[name]
+            if decl.is_bool:
+                bools[name] = f"V.{name}"
+                state_bits.append(bools[name])
+            else:
+                rng = decl.type
+                assert not isinstance(rng, str)
+                width = max(0, (rng.hi - rng.lo).bit_length())
+                bits = tuple(f"V.{name}.{j}" for j in range(width))
+                ints[name] = (rng.lo, rng.hi, bits)
+                state_bits.extend(bits)
+        elif kind == "input":
+            if not g.variable_by_name[name].is_bool:
+                raise EncodingError(f"integer input {name!r}: only Boolean inputs are supported")
+            inputs[name] = f"I.{name}"
+        else:
+            prevs[name] = f"P.{name}"
+            state_bits.append(prevs[name])
+    # declaration order: state bits interleaved with their primed copies, inputs where placed
+    primed = {b: b + "'" for b in state_bits}
+    by_kind = {("step", n): [steps[n]] for n in steps}
+    by_kind.update({("internal", n): [bools[n]] for n in bools})
+    by_kind.update({("internal", n): list(ints[n][2]) for n in ints})
+    by_kind.update({("input", n): [inputs[n]] for n in inputs})
+    by_kind.update({("prev", n): [prevs[n]] for n in prevs})
+    for b in (ERR_CONFLICT, ERR_RANGE, ERR_UNSTABLE):
+        declared += [b, primed[b]]
+    for key in _order(g):
+        for b in by_kind[key]:
+            declared.append(b)
+            if b in primed:
+                declared.append(primed[b])
+    bdd.declare(*declared)
+    return Encoding(
+        bdd=bdd,
+        grafcet=g,
+        steps=steps,
+        bools=bools,
+        ints=ints,
+        inputs=inputs,
+        prevs=prevs,
+        state_bits=tuple(state_bits),
+        input_bits=tuple(inputs.values()),
+        primed=primed,
+    )

@@ -1,0 +1,203 @@
+"""Return one external event of a GRAFCET as a vector of BDD functions of (state, inputs).
+
+One micro-step (spec §2, IEC 60848 rules 2–4: all firable transitions fire at
+once) is a vector ``f`` of next-value functions of the situation bits, with
+the predicates "something fires", "this firing writes conflicting values or an
+out-of-range integer" and "the first such problem is a range error". The
+transient evolution is the iterated composition of ``f`` with itself, the
+inputs held fixed. For an acyclic step graph no situation can repeat (tokens
+only move downstream), so iterative squaring ``f^2k = f^k ∘ f^k`` reaches the
+fixpoint in a logarithmic number of compositions; otherwise Floyd's
+tortoise-and-hare comparison of ``f^k`` and ``f^2k`` detects the cycles
+(instability). The event function ``F*`` then folds errors into sinks (§3):
+an error state keeps its situation and flags forever.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import networkx as nx
+
+from ...grafcet.expr import Expr, IntExpr
+from .bdd import Node
+from .clock import Clock
+from .encoding import ERR_CONFLICT, ERR_RANGE, ERR_UNSTABLE, Encoding
+
+Vector = dict[str, Node]
+
+
+@dataclass(frozen=True)
+class MicroStep:
+    """One simultaneous firing as functions of the current situation and the inputs."""
+
+    next: Vector
+    fires: Node
+    error: Node
+    range_first: Node
+
+
+def micro_step(enc: Encoding) -> MicroStep:
+    """Return the micro-step functions of ``enc``'s GRAFCET."""
+    g, bdd = enc.grafcet, enc.bdd
+    fire: dict[str, Node] = {}
+    for t in g.transitions:
+        u = enc.bool_of(t.receptivity)
+        for p in t.pre:
+            u &= enc.var(enc.steps[p])
+        fire[t.name] = u
+    deact = {s: bdd.false for s in enc.steps}
+    act = {s: bdd.false for s in enc.steps}
+    fires = bdd.false
+    for t in g.transitions:
+        fires |= fire[t.name]
+        for p in t.pre:
+            deact[p] |= fire[t.name]
+        for q in t.post:
+            act[q] |= fire[t.name]
+    nxt: Vector = {}
+    for s, bit in enc.steps.items():
+        x = enc.var(bit)
+        nxt[bit] = (x & ~deact[s]) | act[s]
+    conds: list[Node] = []
+    for a in g.stored_actions:
+        x = enc.var(enc.steps[a.step])
+        conds.append(deact[a.step] & ~act[a.step] if a.when == "deactivation" else act[a.step] & ~x)
+    values: list[dict[object, Node]] = [
+        _value_map(enc, a.variable, a.value) for a in g.stored_actions
+    ]
+    error, range_first, clear = bdd.false, bdd.false, bdd.true
+    for j, a in enumerate(g.stored_actions):
+        differ = bdd.false
+        for i in range(j):
+            if g.stored_actions[i].variable == a.variable:
+                same = bdd.false
+                for k, u in values[j].items():
+                    same |= u & values[i].get(k, bdd.false)
+                differ |= conds[i] & ~same
+        conflict_j = conds[j] & differ
+        out_of_range = bdd.false
+        if a.variable in enc.ints:
+            lo, hi, _ = enc.ints[a.variable]
+            for k, u in values[j].items():
+                if not lo <= int(k) <= hi:  # type: ignore[call-overload]
+                    out_of_range |= u
+        range_j = conds[j] & out_of_range & ~conflict_j
+        range_first |= clear & range_j
+        problem = conflict_j | range_j
+        error |= problem
+        clear &= ~problem
+    for name in {a.variable for a in g.stored_actions}:
+        idx = [j for j, a in enumerate(g.stored_actions) if a.variable == name]
+        written = bdd.false
+        for j in idx:
+            written |= conds[j]
+        if name in enc.bools:
+            new = bdd.false
+            for j in idx:
+                new |= conds[j] & values[j].get(True, bdd.false)
+            bit = enc.bools[name]
+            nxt[bit] = bdd.ite(written, new, enc.var(bit))
+        else:
+            lo, hi, bits = enc.ints[name]
+            for pos, bit in enumerate(bits):
+                new = bdd.false
+                for j in idx:
+                    for k, u in values[j].items():
+                        if lo <= int(k) <= hi and ((int(k) - lo) >> pos) & 1:  # type: ignore[call-overload]
+                            new |= conds[j] & u
+                nxt[bit] = bdd.ite(written, new, enc.var(bit))
+    return MicroStep(nxt, fires, error, range_first)
+
+
+def _value_map(enc: Encoding, variable: str, value: Expr | IntExpr) -> dict[object, Node]:
+    """Return an action's value as a map value -> BDD (True/False for Booleans)."""
+    if variable in enc.bools:
+        u = enc.bool_of(value)  # type: ignore[arg-type]
+        return {True: u, False: ~u}
+    return dict(enc.int_of(value))  # type: ignore[arg-type]
+
+
+def compose(enc: Encoding, f: Vector, g: Vector) -> Vector:
+    """Return f ∘ g: each component of f with the situation bits replaced by g's functions."""
+    return {v: enc.bdd.let(g, u) for v, u in f.items()}
+
+
+@dataclass(frozen=True)
+class Evolution:
+    """The end of the transient evolution of every (state, inputs): situation and error predicates."""
+
+    result: Vector
+    error: Node  # a conflict or range error occurred
+    range_first: Node  # ... and the first one was a range error
+    unstable: Node  # the evolution revisits a situation
+    iterations: int
+
+
+def evolve(enc: Encoding, f: MicroStep, clock: Clock) -> Evolution:
+    """Return the fixpoint of the transient evolution (squaring if acyclic, else Floyd)."""
+    if nx.is_directed_acyclic_graph(enc.grafcet.graph):
+        return _squaring(enc, f, clock)
+    return _floyd(enc, f, clock)
+
+
+def _squaring(enc: Encoding, f: MicroStep, clock: Clock) -> Evolution:
+    bdd = enc.bdd
+    gk, err, rng = dict(f.next), f.error, f.range_first
+    n = 0
+    while True:
+        clock.tick()
+        n += 1
+        g2 = compose(enc, gk, gk)
+        if all(g2[v] == gk[v] for v in gk):
+            return Evolution(gk, err, err & rng, bdd.false, n)
+        err2 = err | bdd.let(gk, err)
+        rng = bdd.ite(err, rng, bdd.let(gk, rng))
+        gk, err = g2, err2
+
+
+def _floyd(enc: Encoding, f: MicroStep, clock: Clock) -> Evolution:
+    bdd = enc.bdd
+    tort = dict(f.next)
+    hare = compose(enc, f.next, f.next)
+    err = f.error | bdd.let(f.next, f.error)
+    rng = bdd.ite(f.error, f.range_first, bdd.let(f.next, f.range_first))
+    unstable = bdd.false
+    n = 0
+    while True:
+        stable = ~bdd.let(hare, f.fires)
+        eq = bdd.true
+        for v in tort:
+            eq &= ~(tort[v] ^ hare[v])
+        unstable |= ~err & ~stable & eq
+        if (stable | err | unstable) == bdd.true:
+            return Evolution(hare, err, err & rng, unstable & ~err, n)
+        clock.tick()
+        n += 1
+        h1 = compose(enc, f.next, hare)
+        e0, r0 = bdd.let(hare, f.error), bdd.let(hare, f.range_first)
+        e1, r1 = bdd.let(h1, f.error), bdd.let(h1, f.range_first)
+        rng = bdd.ite(err, rng, bdd.ite(e0, r0, r1))
+        err = err | e0 | e1
+        hare = compose(enc, f.next, h1)
+        tort = compose(enc, f.next, tort)
+
+
+def event_function(enc: Encoding, clock: Clock) -> tuple[Vector, Evolution]:
+    """Return F*: the next value of every state bit after one external event (errors as sinks)."""
+    bdd = enc.bdd
+    evo = evolve(enc, micro_step(enc), clock)
+    sink = enc.error
+    bad = sink | evo.error | evo.unstable
+    F: Vector = {}
+    for v in enc.situation_bits:
+        F[v] = bdd.ite(bad, enc.var(v), evo.result[v])
+    for bit, new in (
+        (ERR_CONFLICT, evo.error),
+        (ERR_RANGE, evo.range_first),
+        (ERR_UNSTABLE, evo.unstable),
+    ):
+        F[bit] = bdd.ite(sink, enc.var(bit), new)
+    for name, bit in enc.prevs.items():
+        F[bit] = bdd.ite(sink, enc.var(bit), enc.var(enc.inputs[name]))
+    return F, evo
