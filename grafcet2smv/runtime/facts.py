@@ -46,16 +46,16 @@ class FactBuilder:
     horizon: float = 2.0
     area_class: str = "RestrictedArea"
     position_class: str = "Position"
-    _prepared: dict[str, object] = field(default_factory=dict, init=False)
+    area_geometry: dict[str, object] = field(default_factory=dict, init=False)
 
     def __post_init__(self) -> None:
-        self._prepared = {a.id: prep(Polygon(a.polygon)) for a in self.areas}
+        self.area_geometry = {a.id: prep(Polygon(a.polygon)) for a in self.areas}
 
     def build(self, states: Iterable[VehicleState]) -> KnowledgeBase:
         """Return the knowledge base of one tick for ``states`` (already checked by the fail-safe)."""
         kb = KnowledgeBase()
         areas = kb.classes[self.area_class]
-        for aid, geom in self._prepared.items():
+        for aid, geom in self.area_geometry.items():
             areas.add(aid)
             kb.geometry[aid] = geom
         positions = kb.classes[self.position_class]

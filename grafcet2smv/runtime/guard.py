@@ -43,6 +43,7 @@ class GuardTick:
     result: TickResult
     events: list[Event] = field(default_factory=list)
     failsafe: dict[str, str] = field(default_factory=dict)
+    trusted: tuple[VehicleState, ...] = ()
 
 
 def failsafe_reason(st: VehicleState, now: float, stale_after: float) -> str | None:
@@ -129,11 +130,11 @@ class Guard:
         self._active = active
         for ev in events:
             self.notifier.emit(ev)
-        return GuardTick(now, setpoints, kb, result, events, failsafe)
+        return GuardTick(now, setpoints, kb, result, events, failsafe, tuple(trusted))
 
     def _event(self, now: float, c: Conclusion, st: VehicleState | None) -> Event:
         area = next(
-            (v for _, v in c.bindings if isinstance(v, str) and v in self.facts._prepared),
+            (v for _, v in c.bindings if isinstance(v, str) and v in self.facts.area_geometry),
             None,
         )
         pos = st.position if st is not None else None

@@ -1,0 +1,74 @@
+"""``grafcet2smv simulate``: run the plan in the pybullet harness with the runtime geofence guards."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import typer
+
+from ..errors import EXIT_OK, EXIT_VIOLATED, InputError
+from ..resources import asset_dir
+
+DEFAULT_SCENARIO = "scenarios/handover.yaml"
+DEFAULT_RULES = "rules/geofence.swrl"
+
+
+def simulate(
+    plan: Path = typer.Argument(..., help="A mission plan (JSON or timepoint listing)."),
+    scenario: Path | None = typer.Option(None, "--scenario", help="Scenario YAML (default: the shipped handover hall)."),
+    rules: Path | None = typer.Option(None, "--rules", help="SWRL rule file (default: the shipped geofence rules)."),
+    no_guards: bool = typer.Option(False, "--no-guards", help="Run the rules as a monitor only: no reaction."),
+    out: Path = typer.Option(Path("sim-out"), "--out", help="Output folder (report.json, events.jsonl, trajectory.png)."),
+    gui: bool = typer.Option(False, "--gui", help="Open a pybullet window (real time) instead of DIRECT mode."),
+    record_ticks: bool = typer.Option(False, "--record-ticks", help="Also write ticks.jsonl for `rules crosscheck`."),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="Print the summary only, not every event."),
+) -> None:
+    """Simulate the plan's missions (GRAFCET semantics) with the guards; exit 1 unless it succeeds safely."""
+    from ..runtime.notify import ConsoleSink, JsonlSink
+    from ..runtime.parser import load_rules
+    from ..sim.harness import Harness, SimOptions
+    from ..sim.picture import draw
+    from ..sim.report import report_data, report_json, summary_lines
+    from ..sim.scenario import check_against_plan, load_scenario
+    from .common import load_input
+
+    loaded = load_input(plan)
+    if loaded.plan_grafcet is None:
+        raise InputError("simulate needs a mission plan, not a bare GRAFCET model", source=str(plan))
+    pg = loaded.plan_grafcet
+    sc_path = scenario or asset_dir("runtime") / DEFAULT_SCENARIO
+    sc = load_scenario(sc_path)
+    check_against_plan(sc, [v.id for v in pg.plan.vehicles], [a.id for a in pg.plan.areas], str(sc_path))
+    ruleset = load_rules(rules or asset_dir("runtime") / DEFAULT_RULES)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        events_file = (out / "events.jsonl").open("w", encoding="utf-8")
+    except OSError as exc:
+        raise InputError(f"cannot write: {exc.strerror}", source=str(out)) from None
+    with events_file:
+        sinks = [JsonlSink(events_file)]
+        if not quiet:
+            sinks.append(ConsoleSink(sys.stdout))
+        res = Harness(pg, sc, ruleset, SimOptions(guards=not no_guards, gui=gui, realtime=gui, record_ticks=record_ticks), sinks).run()
+    name = pg.plan.name or plan.stem
+    data = report_data(res, name, sc.name)
+    (out / "report.json").write_text(report_json(data), encoding="utf-8")
+    (out / "log.jsonl").write_text("".join(json.dumps(e, sort_keys=True) + "\n" for e in res.log), encoding="utf-8")
+    if record_ticks:
+        (out / "ticks.jsonl").write_text("".join(json.dumps(t, sort_keys=True) + "\n" for t in res.ticks), encoding="utf-8")
+    kinds = {v.id: v.type for v in pg.plan.vehicles}
+    title = f"{name} in {sc.name} — guards {'on' if not no_guards else 'off (monitor only)'}: " + (
+        "success" if res.success else "FAILURE"
+    )
+    draw(res, sc, kinds, title, out / "trajectory.png")
+    for line in summary_lines(data):
+        typer.echo(line)
+    typer.echo(f"wrote {out / 'report.json'}, {out / 'events.jsonl'}, {out / 'log.jsonl'}, {out / 'trajectory.png'}"
+               + (f", {out / 'ticks.jsonl'}" if record_ticks else ""))
+    raise typer.Exit(EXIT_OK if res.success else EXIT_VIOLATED)
+
+
+def register(app: typer.Typer) -> None:
+    app.command("simulate")(simulate)

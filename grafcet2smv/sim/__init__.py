@@ -1,0 +1,7 @@
+"""The simulation harness: a pybullet world where the verified plan's GRAFCET drives the vehicles.
+
+``scenario`` loads the world description, ``world`` builds it in pybullet,
+``vehicles`` and ``planner`` move the vehicles, ``mission`` interprets the
+plan's GRAFCET with the reference semantics, ``harness`` runs the loop with
+the runtime guards, ``report`` and ``picture`` write the results.
+"""

@@ -1,0 +1,378 @@
+"""Return the simulation run: the plan's GRAFCET drives kinematic vehicles in pybullet, guarded.
+
+One loop iteration of ``dt`` seconds: (1) one GRAFCET event dispatches the
+commands whose steps became active; (2) running commands progress and raise
+their ``<id>Finished`` inputs; (3) each vehicle reports its state through its
+(possibly faulty) position sensor; (4) the guards derive setpoints and events;
+(5) setpoints are applied and the vehicles move; (6) the metrics are updated.
+With ``guards=False`` the rules still run as a monitor (their events are
+logged) but no reaction is applied.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+from shapely.geometry import Point, Polygon
+
+from ..plan.model import Command
+from ..runtime.facts import AreaShape, VehicleState
+from ..runtime.guard import Guard, GuardTick
+from ..runtime.notify import RISING, Event, Notifier
+from ..runtime.syntax import RuleSet
+from ..transform.plan_to_grafcet import PlanGrafcet
+from .mission import MissionRunner
+from .scenario import Scenario
+from .vehicles import Vehicle
+
+REACH = 0.6  # metres (x/y) within which a vehicle can grab an object
+MOTION = ("driveTo", "flyTo", "moveTo", "goTo")
+RECORD_EVERY = 5.0  # seconds between recorded ticks when nothing changes
+
+
+@dataclass(frozen=True)
+class SimOptions:
+    """How to run: with the guards reacting, a GUI window, recording guard ticks for the crosscheck."""
+
+    guards: bool = True
+    gui: bool = False
+    record_ticks: bool = False
+    realtime: bool = False
+
+
+@dataclass
+class Metrics:
+    """Per vehicle and restricted area: minimum distance, entries, time inside, pylons touched."""
+
+    min_distance: float = math.inf
+    entries: int = 0
+    inside: bool = False
+    time_inside: float = 0.0
+    pylon_contacts: int = 0
+
+
+@dataclass
+class SimResult:
+    """Everything a run produced, for the report and the picture."""
+
+    success: bool
+    safe: bool
+    completed: bool
+    delivered: bool
+    mission_time: float | None
+    sim_time: float
+    wall_time: float
+    error: str | None
+    guards: bool
+    events: list[Event]
+    log: list[dict[str, Any]]
+    metrics: dict[str, dict[str, Metrics]]
+    trajectories: dict[str, list[tuple[float, float, float, float, float]]]
+    slowed: dict[str, list[tuple[float, float]]]
+    areas: dict[str, tuple[tuple[float, float], ...]]
+    objects: dict[str, tuple[float, float, float]]
+    replans: dict[str, int]
+    ticks: list[dict[str, Any]] = field(default_factory=list)
+
+    @property
+    def faults(self) -> list[Event]:
+        """Return the raised Fault events."""
+        return [e for e in self.events if e.kind == "Fault" and e.edge == RISING]
+
+    @property
+    def impending_faults(self) -> list[Event]:
+        """Return the raised ImpendingFault events."""
+        return [e for e in self.events if e.kind == "ImpendingFault" and e.edge == RISING]
+
+
+class Harness:
+    """One simulation of a plan in a scenario."""
+
+    def __init__(
+        self,
+        pg: PlanGrafcet,
+        scenario: Scenario,
+        ruleset: RuleSet,
+        options: SimOptions = SimOptions(),
+        sinks: list[Callable[[Event], None]] | None = None,
+    ) -> None:
+        self.pg = pg
+        self.sc = scenario
+        self.opt = options
+        plan = pg.plan
+        self.area_rings: dict[str, tuple[tuple[float, float], ...]] = {a.id: a.polygon for a in plan.areas}
+        for a in scenario.restricted_areas:
+            self.area_rings[a.id] = a.polygon
+        self.area_polys = {a: Polygon(r) for a, r in self.area_rings.items()}
+        margin = scenario.guards.margin
+        self.vehicles = {
+            v.id: Vehicle.create(v.id, v.type, scenario.vehicle(v.id), self.area_polys, margin) for v in plan.vehicles
+        }
+        self.notifier = Notifier(list(sinks or []))
+        self.notifier.add(self._on_event)
+        self.guard = Guard(
+            ruleset,
+            [AreaShape(a, r) for a, r in self.area_rings.items()],
+            horizon=scenario.guards.horizon,
+            stale_after=scenario.guards.stale_after,
+            notifier=self.notifier,
+        )
+        self.mission = MissionRunner(pg)
+        self.objects = {o.id: (o.position[0], o.position[1], o.size[2] / 2) for o in scenario.objects}
+        self.half_height = {o.id: o.size[2] / 2 for o in scenario.objects}
+        self.carried_by: dict[str, str] = {}
+        self.running: dict[str, float] = {}  # command -> start time
+        self.t = 0.0
+        self.log: list[dict[str, Any]] = []
+        self.metrics = {v: {a: Metrics() for a in self.area_rings} for v in self.vehicles}
+        self.traj: dict[str, list[tuple[float, float, float, float, float]]] = {v: [] for v in self.vehicles}
+        self.slowed: dict[str, list[tuple[float, float]]] = {v: [] for v in self.vehicles}
+        self.last_reading: dict[str, VehicleState] = {}
+        self.ticks: list[dict[str, Any]] = []
+        self._prev_tick: GuardTick | None = None
+        self._prev_sig: frozenset[tuple[str, str, str]] = frozenset()
+        self._last_recorded = -math.inf
+        self.world: Any = None
+
+    # -- notifications: the integration callback that hands an area to a vehicle's planner
+    def _on_event(self, ev: Event) -> None:
+        if not (self.opt.guards and self.sc.guards.replan_on_fault):
+            return
+        if ev.edge != RISING or ev.kind not in ("Fault", "ImpendingFault") or ev.area is None:
+            return
+        veh = self.vehicles.get(ev.vehicle)
+        if veh is not None and veh.learn_area(ev.area, self.area_polys[ev.area]):
+            self._log("replan", ev.vehicle, f"planner now avoids {ev.area}; new path {_fmt_path(veh.path)}")
+
+    def _log(self, kind: str, vehicle: str, message: str, command: str | None = None) -> None:
+        entry: dict[str, Any] = {"time": round(self.t, 4), "kind": kind, "vehicle": vehicle, "message": message}
+        if command is not None:
+            entry["command"] = command
+        self.log.append(entry)
+
+    # -- commands
+    def _vehicle_of(self, cmd: str) -> Vehicle:
+        return self.vehicles[self.pg.plan.missions[self.pg.plan.mission_of[cmd]].vehicle]
+
+    def _start(self, cid: str) -> None:
+        cmd = self.pg.plan.commands[cid]
+        veh = self._vehicle_of(cid)
+        self.running[cid] = self.t
+        self._log("dispatch", veh.id, f"{cmd.command} {cmd.params or ''}".strip(), cid)
+        if cmd.command in MOTION and cmd.target is not None:
+            veh.go_to(cmd.target, cmd.number("vel") or 1.0, cmd.number("pos_z"))
+        elif cmd.command == "takeOff":
+            veh.goal_z = cmd.number("pos_z") or veh.setup.cruise_altitude
+        elif cmd.command == "land":
+            veh.goal_z = 0.0
+        elif cmd.command == "stop":
+            veh.stop()
+
+    def _progress(self, cid: str) -> bool:
+        cmd = self.pg.plan.commands[cid]
+        veh = self._vehicle_of(cid)
+        elapsed = self.t - self.running[cid]
+        name = cmd.command
+        if name in MOTION and cmd.target is not None:
+            return veh.arrived
+        if name in ("takeOff", "land"):
+            return veh.goal_z is not None and abs(veh.z - veh.goal_z) < 1e-6
+        if name == "stop":
+            return veh.speed < 1e-6
+        if name == "grab":
+            return self._grab(cmd, veh, elapsed)
+        if name == "drop":
+            return self._drop(cmd, veh, elapsed)
+        if name in ("wait", "loiter"):
+            return elapsed >= (cmd.number("duration") or 1.0)
+        if name != "start":
+            self._log("warning", veh.id, f"unknown command {name}: treated as done", cid)
+        return True
+
+    def _grab(self, cmd: Command, veh: Vehicle, elapsed: float) -> bool:
+        obj = cmd.object or next(iter(self.objects), None)
+        if obj is None or obj not in self.objects:
+            return False
+        ox, oy, _ = self.objects[obj]
+        if math.hypot(ox - veh.x, oy - veh.y) > REACH or self.carried_by.get(obj) not in (None, veh.id):
+            return False
+        if elapsed < self.sc.timing.grab_time:
+            return False
+        self.carried_by[obj] = veh.id
+        self._log("grab", veh.id, f"grabbed {obj}", cmd.id)
+        return True
+
+    def _drop(self, cmd: Command, veh: Vehicle, elapsed: float) -> bool:
+        if elapsed < self.sc.timing.grab_time:
+            return False
+        obj = cmd.object or next((o for o, v in self.carried_by.items() if v == veh.id), None)
+        if obj is not None and self.carried_by.get(obj) == veh.id:
+            del self.carried_by[obj]
+            self.objects[obj] = (veh.x, veh.y, self.half_height[obj])
+            self._log("drop", veh.id, f"dropped {obj} at ({veh.x:.2f}, {veh.y:.2f})", cmd.id)
+        else:
+            self._log("warning", veh.id, f"drop: not carrying {obj}", cmd.id)
+        return True
+
+    # -- sensing
+    def _reading(self, veh: Vehicle) -> VehicleState:
+        good = VehicleState(veh.id, veh.kind, (veh.x, veh.y, veh.z), veh.heading, veh.speed, self.t, tuple(veh.path))
+        for f in self.sc.sensor_faults:
+            if f.vehicle == veh.id and f.start <= self.t < f.start + f.duration:
+                if f.kind == "missing":
+                    return VehicleState(veh.id, veh.kind, None, stamp=self.t)
+                if f.kind == "nan":
+                    return VehicleState(veh.id, veh.kind, (math.nan, math.nan, math.nan), stamp=self.t)
+                return self.last_reading.get(veh.id, good)  # stale: the last good reading, old stamp
+        self.last_reading[veh.id] = good
+        return good
+
+    # -- the loop
+    def run(self) -> SimResult:
+        """Run until every mission has ended (or the time limit, or a GRAFCET error)."""
+        from .world import World
+
+        self.world = World(self.sc, self.area_rings, self.opt.gui)
+        for vid, veh in self.vehicles.items():
+            self.world.add_vehicle(vid, veh.kind)
+        wall0 = time.perf_counter()
+        dt = self.sc.timing.dt
+        n = 0
+        mission_time: float | None = None
+        try:
+            while self.t <= self.sc.timing.max_time:
+                for cid in self.mission.step():
+                    self._start(cid)
+                if self.mission.error is not None:
+                    self._log("error", "-", f"GRAFCET error: {self.mission.error}")
+                    break
+                if self.mission.all_ended:
+                    mission_time = self.t
+                    break
+                for cid in list(self.running):
+                    if self._progress(cid):
+                        del self.running[cid]
+                        self.mission.finish(cid)
+                        self._log("finished", self._vehicle_of(cid).id, self.pg.plan.commands[cid].command, cid)
+                states = [self._reading(v) for v in self.vehicles.values()]
+                tick = self.guard.tick(self.t, states)
+                self._apply(tick)
+                if self.opt.record_ticks:
+                    self._record(tick)
+                for veh in self.vehicles.values():
+                    veh.step(dt)
+                self._carry()
+                self._measure(dt, n)
+                if self.opt.gui and self.opt.realtime:
+                    time.sleep(dt)
+                self.t = round(self.t + dt, 9)
+                n += 1
+        finally:
+            self.world.close()
+        return self._result(mission_time, time.perf_counter() - wall0)
+
+    def _apply(self, tick: GuardTick) -> None:
+        for vid, veh in self.vehicles.items():
+            sp = tick.setpoints.get(vid)
+            if not self.opt.guards or sp is None:
+                veh.limit, veh.loiter = None, False
+                continue
+            veh.limit, veh.loiter = sp.speed, sp.loiter
+            if sp.speed is not None and sp.speed < veh.cruise:
+                self.slowed[vid].append((veh.x, veh.y))
+
+    def _record(self, tick: GuardTick) -> None:
+        sig = frozenset((c.rule, c.predicate, c.subject) for c in tick.result.conclusions)
+        due = self.t - self._last_recorded >= RECORD_EVERY
+        if sig != self._prev_sig or due:
+            if self._prev_tick is not None and sig != self._prev_sig and self._prev_tick.time > self._last_recorded:
+                self.ticks.append(_tick_record(self.guard, self._prev_tick))
+            self.ticks.append(_tick_record(self.guard, tick))
+            self._last_recorded = self.t
+        self._prev_tick, self._prev_sig = tick, sig
+
+    def _carry(self) -> None:
+        for obj, vid in self.carried_by.items():
+            v = self.vehicles[vid]
+            z = v.z - 0.3 if v.kind == "UAV" else 0.3 + self.half_height[obj]
+            self.objects[obj] = (v.x, v.y, max(z, self.half_height[obj]))
+
+    def _measure(self, dt: float, n: int) -> None:
+        w = self.world
+        for vid, veh in self.vehicles.items():
+            w.set_pose(vid, veh.x, veh.y, veh.z + (0.05 if veh.kind == "UAV" else 0.15), veh.heading)
+            if n % 5 == 0:
+                self.traj[vid].append((round(self.t, 3), veh.x, veh.y, veh.z, veh.speed))
+            here = Point(veh.x, veh.y)
+            for aid, poly in self.area_polys.items():
+                m = self.metrics[vid][aid]
+                d = poly.distance(here)
+                m.min_distance = min(m.min_distance, d)
+                inside = poly.contains(here)
+                if inside and not m.inside:
+                    m.entries += 1
+                    self._log("entry", vid, f"entered restricted area {aid}")
+                if inside:
+                    m.time_inside += dt
+                m.inside = inside
+                if d < 0.6 and aid in w.pylons and veh.z < 1.0:
+                    m.pylon_contacts = max(m.pylon_contacts, w.touching_pylons(vid, aid))
+        for obj, (x, y, z) in self.objects.items():
+            w.set_pose(obj, x, y, z)
+
+    def _result(self, mission_time: float | None, wall: float) -> SimResult:
+        completed = mission_time is not None
+        delivered = True
+        tgt = self.sc.target
+        if tgt is not None:
+            poly = Polygon(tgt.polygon)
+            for obj in tgt.objects:
+                x, y, _ = self.objects.get(obj, (math.inf, math.inf, 0))
+                if obj in self.carried_by or not poly.contains(Point(x, y)):
+                    delivered = False
+        if not completed and self.mission.error is None:
+            self._log("timeout", "-", f"missions not ended after {self.sc.timing.max_time:g} s")
+        safe = all(m.entries == 0 for by in self.metrics.values() for m in by.values())
+        return SimResult(
+            success=completed and delivered and safe,
+            safe=safe,
+            completed=completed,
+            delivered=delivered,
+            mission_time=mission_time,
+            sim_time=self.t,
+            wall_time=wall,
+            error=self.mission.error,
+            guards=self.opt.guards,
+            events=list(self.notifier.history),
+            log=self.log,
+            metrics=self.metrics,
+            trajectories=self.traj,
+            slowed=self.slowed,
+            areas=self.area_rings,
+            objects=dict(self.objects),
+            replans={v: veh.replans for v, veh in self.vehicles.items()},
+            ticks=self.ticks,
+        )
+
+
+def _tick_record(guard: Guard, tick: GuardTick) -> dict[str, Any]:
+    kb = guard.facts.build(tick.trusted)  # the asserted facts only (run() adds derived ones)
+    return {
+        "time": round(tick.time, 4),
+        "facts": kb.to_json(),
+        "conclusions": sorted(
+            {(c.rule, c.predicate, c.subject, _jsonable(c.value)) for c in tick.result.conclusions}
+        ),
+    }
+
+
+def _jsonable(v: Any) -> Any:
+    return round(v, 9) if isinstance(v, float) else v
+
+
+def _fmt_path(path: list[tuple[float, float]]) -> str:
+    return " -> ".join(f"({x:.2f}, {y:.2f})" for x, y in path)
