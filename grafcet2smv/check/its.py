@@ -1,0 +1,555 @@
+"""Return verdicts of the ITS-Tools C++ checkers (``its-ctl``, ``its-reach``) on the GAL export.
+
+``export_gal`` gives ``model.gal`` with two companions: ``model.ctl`` (CTL
+formulas, one per ``;``) for ``its-ctl -i model.gal -t GAL -ctl model.ctl``
+and ``model.prop`` (``property NAME [reachable|invariant|never] : EXPR``) for
+``its-reach -i model.gal -t GAL -reachable-file model.prop``. Both tools exit 0
+whatever the verdict and 1 on a parse error, and echo their command line
+first: verdicts are read from stdout only (``Formula is TRUE !`` per CTL
+formula, in file order; ``Invariant property NAME is true.`` / ``... does
+not hold.`` per named property).
+
+``its-ctl`` has no fairness constraints (its ``--fair-time`` is about time
+elapse in timed nets), so under the ``commands-finish`` assumption a formula
+whose truth depends on fairness (AF, AU, EG) is answered UNSUPPORTED, never
+HOLDS or VIOLATED. ``its-reach`` prints a shortest witness for a reachable
+predicate or a violated invariant: the initial state, the names of the GAL
+transitions fired and the final state, which become a trace; ``its-ctl``'s
+explanations are prose, so its verdicts come without a trace.
+"""
+
+from __future__ import annotations
+
+import re
+import tempfile
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ..errors import ExportError
+from .base import COMMANDS_FINISH, Availability, Capability, Query, Target, justice_for
+from .external import (
+    DEFAULT_TIMEOUT,
+    ElementLike,
+    PropertyLike,
+    by_query,
+    combine,
+    formula_text,
+    needs_fairness,
+    trace_state,
+    uniform,
+)
+from .runner import RunResult, locate, run
+from .verdict import Result, Status, Trace
+
+ENV_VAR = "GRAFCET2SMV_ITS"
+REACH, CTL = "its-reach", "its-ctl"
+# ITS-Tools distributions ship the C++ binaries with a platform suffix.
+_SUFFIXES = ("", "-linux64", "-Linux", "-Darwin", "-osx64")
+PROBE_TIMEOUT = 30.0
+
+# ---------------------------------------------------------------- binaries
+
+
+def _in_folder(folder: Path, tool: str) -> str | None:
+    for where in (folder, folder / "bin", *sorted(folder.glob("plugins/*/bin"))):
+        for suffix in _SUFFIXES:
+            p = where / f"{tool}{suffix}"
+            if p.is_file():
+                return str(p)
+    return None
+
+
+def find_binaries(
+    explicit: str | None = None, environ: Mapping[str, str] | None = None
+) -> dict[str, str | None]:
+    """Return the paths of its-reach and its-ctl from --its, $GRAFCET2SMV_ITS, or PATH.
+
+    ``--its`` may name a folder holding them (or its ``bin/``, or an ITS-Tools
+    distribution whose ``plugins/*/bin`` holds them), or one of the two
+    binaries (the other is looked for next to it), or the ``its-tools`` front
+    end (the binaries are looked for in its distribution).
+    """
+    import os
+
+    env = os.environ if environ is None else environ
+    given = explicit or env.get(ENV_VAR)
+    if given:
+        p = Path(given).expanduser()
+        if p.is_dir():
+            return {REACH: _in_folder(p, REACH), CTL: _in_folder(p, CTL)}
+        name = p.name
+        for tool, other in ((REACH, CTL), (CTL, REACH)):
+            if name.startswith(tool):
+                sibling = p.with_name(name.replace(tool, other, 1))
+                return {tool: str(p), other: str(sibling) if sibling.is_file() else None}
+        # the front end (its-tools) or something else: look in its folder
+        return {REACH: _in_folder(p.parent, REACH), CTL: _in_folder(p.parent, CTL)}
+    return {
+        tool: locate([f"{tool}{suffix}" for suffix in _SUFFIXES], environ=env)
+        for tool in (REACH, CTL)
+    }
+
+
+def ctl_command(binary: str, gal: str, ctl: str) -> list[str]:
+    """Return the its-ctl command line (forward CTL, quiet)."""
+    return [binary, "-i", gal, "-t", "GAL", "-ctl", ctl, "--quiet"]
+
+
+def reach_command(binary: str, gal: str, prop: str) -> list[str]:
+    """Return the its-reach command line for a property file (witnesses on, quiet)."""
+    return [binary, "-i", gal, "-t", "GAL", "-reachable-file", prop, "--quiet"]
+
+
+# ---------------------------------------------------------------- output parsing
+
+_CMD_ECHO = re.compile(r"^(its-\w+) command run as :")
+_PARSED = re.compile(r"^Parsed (\d+) CTL formulae\.")
+_ORIGINAL = re.compile(r"^original formula: (.*)$")
+_FORMULA_IS = re.compile(r"^Formula is (TRUE|FALSE) !")
+_TOTAL = re.compile(r"^\s*Total reachable state count : ([0-9.eE+]+)")
+_REACH_VERDICT = re.compile(
+    r"^(Invariant|Reachability|Never) property (.+?) (is true|does not hold)\.\s*$"
+)
+_STATE_LINE = re.compile(r"^\[(.*)\]\s*$")
+_ASSIGN = re.compile(r"([^\s=]+)=(-?\d+)")
+_MEMOUT = re.compile(r"out of memory|std::bad_alloc|unable to allocate", re.I)
+_VERSION = re.compile(r"specific options for (?:package )?(.+?)\s*$", re.M)
+
+
+def parse_count(text: str) -> int | None:
+    """Return a state count printed as an integer or in floating notation."""
+    try:
+        return int(text)
+    except ValueError:
+        try:
+            return int(float(text))
+        except ValueError:
+            return None
+
+
+def _csv_states(lines: list[str]) -> int | None:
+    """Return |S| of the first statistics row (after the ``Model ,|S| ,...`` header)."""
+    for i, line in enumerate(lines):
+        if line.startswith("Model ,|S|") and i + 1 < len(lines):
+            cells = lines[i + 1].split(",")
+            if len(cells) > 1:
+                return parse_count(cells[1])
+    return None
+
+
+@dataclass(frozen=True)
+class CtlOutput:
+    """What its-ctl printed: the number of formulas it parsed, |S|, each formula and verdict."""
+
+    tool: str
+    parsed: int | None
+    states: int | None
+    formulas: tuple[tuple[str, bool | None], ...]  # (formula as printed, verdict or None)
+
+
+def parse_ctl_output(stdout: str) -> CtlOutput:
+    """Return the formulas and verdicts of an its-ctl run, in file order."""
+    lines = stdout.splitlines()
+    m = _CMD_ECHO.match(lines[0]) if lines else None
+    parsed = None
+    formulas: list[list[object]] = []
+    for line in lines:
+        if (pm := _PARSED.match(line)) is not None:
+            parsed = int(pm.group(1))
+        elif (om := _ORIGINAL.match(line)) is not None:
+            formulas.append([om.group(1).strip(), None])
+        elif (fm := _FORMULA_IS.match(line)) is not None and formulas:
+            verdict = fm.group(1) == "TRUE"
+            seen = formulas[-1][1]
+            # forward and backward passes must agree; a disagreement is no verdict
+            formulas[-1][1] = verdict if seen is None or seen == verdict else "conflict"
+    return CtlOutput(
+        m.group(1) if m else "",
+        parsed,
+        _csv_states(lines),
+        tuple((str(f), v if isinstance(v, bool) else None) for f, v in formulas),
+    )
+
+
+@dataclass(frozen=True)
+class Witness:
+    """An its-reach path: initial state, GAL transitions fired, final state (non-zero values)."""
+
+    initial: Mapping[str, int]
+    transitions: tuple[str, ...]
+    final: Mapping[str, int]
+    imprecise: bool = False
+
+
+@dataclass(frozen=True)
+class ReachVerdict:
+    kind: str  # "invariant" | "reachable" | "never"
+    name: str
+    holds: bool  # the tool's "is true"
+    witness: Witness | None = None
+    witness_note: str = ""
+
+
+@dataclass(frozen=True)
+class ReachOutput:
+    tool: str
+    states: int | None
+    verdicts: tuple[ReachVerdict, ...] = field(default_factory=tuple)
+
+
+def _valuation(text: str) -> dict[str, int]:
+    return {m.group(1): int(m.group(2)) for m in _ASSIGN.finditer(text)}
+
+
+def _witness(block: list[str]) -> tuple[Witness | None, str]:
+    """Return the witness printed after one verdict, or why there is none."""
+    text = "\n".join(block)
+    if "returning empty witness path" in text:
+        return None, "its-reach could not build a witness path"
+    initial = final = None
+    transitions: tuple[str, ...] | None = None
+    for i, line in enumerate(block):
+        nxt = block[i + 1] if i + 1 < len(block) else ""
+        if line.startswith("From initial states"):
+            m = _STATE_LINE.match(nxt)
+            initial = _valuation(m.group(1)) if m else None
+        elif line.startswith("This shortest transition sequence of length"):
+            transitions = tuple(t.strip() for t in nxt.split(",") if t.strip())
+        elif line.startswith("Leads to final states"):
+            m = _STATE_LINE.match(nxt)
+            final = _valuation(m.group(1)) if m else None
+        elif "Shortest path is empty transition sequence" in line:
+            transitions = ()
+    if initial is None or transitions is None:
+        return None, ""
+    if final is None:
+        if transitions:
+            return None, "its-reach printed no final state"
+        final = initial
+    return Witness(initial, transitions, final, "Imprecise witness" in text), ""
+
+
+def parse_reach_output(stdout: str) -> ReachOutput:
+    """Return |S| and the named verdicts (with witnesses) of an its-reach run."""
+    lines = stdout.splitlines()
+    m = _CMD_ECHO.match(lines[0]) if lines else None
+    states = None
+    verdicts: list[ReachVerdict] = []
+    starts: list[tuple[int, re.Match[str]]] = []
+    for i, line in enumerate(lines):
+        if (tm := _TOTAL.match(line)) is not None and states is None:
+            states = parse_count(tm.group(1))
+        elif (vm := _REACH_VERDICT.match(line)) is not None:
+            starts.append((i, vm))
+    for n, (i, vm) in enumerate(starts):
+        end = starts[n + 1][0] if n + 1 < len(starts) else len(lines)
+        kind = {"Invariant": "invariant", "Reachability": "reachable", "Never": "never"}[
+            vm.group(1)
+        ]
+        witness, note = _witness(lines[i + 1 : end])
+        verdicts.append(ReachVerdict(kind, vm.group(2), vm.group(3) == "is true", witness, note))
+    return ReachOutput(m.group(1) if m else "", states, tuple(verdicts))
+
+
+def formula_tokens(text: str) -> list[str]:
+    """Return the names, numbers and temporal letters of a formula, without operators or quotes.
+
+    its-ctl reprints what it parsed (``&&`` as ``*``, ``||`` as ``+``, atoms
+    unquoted, its own parentheses); the tokens survive that.
+    """
+    return re.findall(r"[A-Za-z_][\w.\[\]]*|\d+", text)
+
+
+# ---------------------------------------------------------------- interpretation
+
+
+@dataclass(frozen=True)
+class PartVerdict:
+    """One exported property's outcome."""
+
+    status: Status
+    message: str = ""
+    trace: Trace | None = None
+
+
+def _run_failure(rr: RunResult, tool: str) -> PartVerdict | None:
+    if rr.missing:
+        return PartVerdict(Status.TOOL_ERROR, f"{tool} not found: {rr.argv[0]}")
+    if rr.error:
+        return PartVerdict(Status.TOOL_ERROR, f"{tool} could not start: {rr.error}")
+    if not rr.timed_out and rr.returncode != 0:
+        status = Status.MEMOUT if _MEMOUT.search(rr.stderr + rr.stdout) else Status.TOOL_ERROR
+        return PartVerdict(status, f"{tool} failed (exit code {rr.returncode})\n{rr.describe()}")
+    return None
+
+
+def interpret_ctl(rr: RunResult, props: Sequence[PropertyLike]) -> dict[str, PartVerdict]:
+    """Return the verdict of each .ctl property (in file order) from an its-ctl run."""
+    failed = _run_failure(rr, CTL)
+    if failed is not None:
+        return {p.name: failed for p in props}
+    out = parse_ctl_output(rr.stdout)
+    if not rr.timed_out and out.parsed != len(props):
+        what = "no 'Parsed N CTL formulae'" if out.parsed is None else f"{out.parsed} parsed"
+        msg = f"{CTL} read {what}, {len(props)} were written\n{rr.describe()}"
+        return {p.name: PartVerdict(Status.TOOL_ERROR, msg) for p in props}
+    verdicts: dict[str, PartVerdict] = {}
+    for i, p in enumerate(props):
+        if i >= len(out.formulas) or out.formulas[i][1] is None:
+            if rr.timed_out:
+                verdicts[p.name] = PartVerdict(
+                    Status.TIMEOUT, f"{CTL} timed out after {rr.time_s:.1f} s"
+                )
+            else:
+                verdicts[p.name] = PartVerdict(
+                    Status.TOOL_ERROR, f"no verdict for formula {i}\n{rr.describe()}"
+                )
+            continue
+        printed, holds = out.formulas[i]
+        if formula_tokens(printed) != formula_tokens(p.text):
+            verdicts[p.name] = PartVerdict(
+                Status.TOOL_ERROR, f"formula {i} was read as {printed!r}, written as {p.text!r}"
+            )
+            continue
+        verdicts[p.name] = PartVerdict(
+            Status.HOLDS if holds else Status.VIOLATED, f"{CTL} prints no trace for CTL formulas"
+        )
+    return verdicts
+
+
+def witness_trace(w: Witness, backmap: Mapping[str, ElementLike], kind: str) -> Trace | None:
+    """Return an its-reach witness as a trace, when its states follow each other.
+
+    its-reach prints only the first and the last state of the shortest path
+    (identifiers at zero omitted); the intermediate states are not printed, so
+    a trace is built only for paths of at most one GAL transition.
+    """
+    if len(w.transitions) > 1:
+        return None
+
+    def full(vals: Mapping[str, int]) -> dict[str, bool | int | str]:
+        return {
+            i: vals.get(i, 0)
+            for i, el in backmap.items()
+            if el.kind in ("step", "internal", "flag")
+        }
+
+    first = trace_state(full(w.initial), {}, backmap)
+    if not w.transitions:
+        return Trace(kind, (first,))
+    return Trace(kind, (first, trace_state(full(w.final), {}, backmap)))
+
+
+def interpret_reach(
+    rr: RunResult, props: Sequence[PropertyLike], backmap: Mapping[str, ElementLike]
+) -> dict[str, PartVerdict]:
+    """Return the verdict of each .prop property (by name) from an its-reach run."""
+    failed = _run_failure(rr, REACH)
+    if failed is not None:
+        return {p.name: failed for p in props}
+    out = parse_reach_output(rr.stdout)
+    seen = {v.name: v for v in out.verdicts}
+    verdicts: dict[str, PartVerdict] = {}
+    for p in props:
+        v = seen.get(p.name)
+        if v is None:
+            if rr.timed_out:
+                verdicts[p.name] = PartVerdict(
+                    Status.TIMEOUT, f"{REACH} timed out after {rr.time_s:.1f} s"
+                )
+            else:
+                verdicts[p.name] = PartVerdict(
+                    Status.TOOL_ERROR, f"no verdict for {p.name}\n{rr.describe()}"
+                )
+            continue
+        expected = p.kind.lower()
+        if v.kind != expected:
+            verdicts[p.name] = PartVerdict(
+                Status.TOOL_ERROR, f"{p.name} was checked as {v.kind}, exported as {expected}"
+            )
+            continue
+        status = Status.HOLDS if v.holds else Status.VIOLATED
+        trace = None
+        notes = [v.witness_note] if v.witness_note else []
+        if v.witness is not None:
+            kind = "witness" if v.kind == "reachable" else "counterexample"
+            trace = witness_trace(v.witness, backmap, kind)
+            if trace is None:
+                notes.append(
+                    f"{REACH} printed only the end states of a"
+                    f" {len(v.witness.transitions)}-step path: {', '.join(v.witness.transitions)}"
+                )
+            if v.witness.imprecise:
+                notes.append(f"{REACH} reports an imprecise witness")
+        verdicts[p.name] = PartVerdict(status, "; ".join(notes), trace)
+    return verdicts
+
+
+def _outcome(
+    q: Query,
+    mine: Sequence[PropertyLike],
+    parts: Mapping[str, PartVerdict],
+    assumption: str,
+    fair: bool,
+) -> PartVerdict:
+    if fair and needs_fairness(q.formula):
+        return PartVerdict(
+            Status.UNSUPPORTED,
+            "ITS-Tools has no fairness constraints and this property depends on the"
+            f" {assumption!r} assumption (AF/AU/EG); check it with nusmv or embedded,"
+            " or with --assume none",
+        )
+    if not mine:
+        return PartVerdict(Status.UNSUPPORTED, "the GAL export has no formula for this query")
+    refused = [p.refused for p in mine if p.refused]
+    if refused:
+        return PartVerdict(Status.UNSUPPORTED, "; ".join(refused))
+    got = [parts.get(p.name, PartVerdict(Status.TOOL_ERROR, f"{p.name}: not run")) for p in mine]
+    status = combine(g.status for g in got)
+    trace = next((g.trace for g in got if g.trace is not None and g.status is status), None)
+    return PartVerdict(status, "; ".join(dict.fromkeys(g.message for g in got if g.message)), trace)
+
+
+def combine_parts(
+    queries: Sequence[Query],
+    props: Sequence[PropertyLike],
+    parts: Mapping[str, PartVerdict],
+    *,
+    backend: str,
+    assumption: str,
+    fair: bool,
+    time_s: float,
+    states: int | None,
+) -> list[Result]:
+    """Return one Result per query from its exported parts (UNSUPPORTED where fairness matters)."""
+    groups = by_query(props)
+    results = []
+    for q in queries:
+        mine = groups.get(q.id, [])
+        o = _outcome(q, mine, parts, assumption, fair)
+        extra: dict[str, object] = {"exported": [p.name for p in mine]}
+        if states is not None:
+            extra["gal_states"] = states  # states of the GAL model, transient ones included
+        results.append(
+            Result(
+                q.id,
+                formula_text(q),
+                o.status,
+                backend,
+                assumption,
+                time_s=time_s,
+                trace=o.trace,
+                message=o.message,
+                extra=extra,
+            )
+        )
+    return results
+
+
+# ---------------------------------------------------------------- the backend
+
+
+class ITSChecker:
+    """The ITS-Tools backend: its-ctl (CTL, no fairness) and its-reach (invariants, witnesses)."""
+
+    name = "its"
+    capabilities = frozenset(
+        {
+            Capability.CTL,
+            Capability.INVARIANT,
+            Capability.REACHABILITY,
+            Capability.INTEGERS,
+            Capability.EDGES,
+            Capability.TRACES,
+        }
+    )
+
+    def __init__(self, path: str | None = None, *, its: str | None = None) -> None:
+        self.explicit = path or its
+
+    def binaries(self) -> dict[str, str | None]:
+        """Return the paths of its-reach and its-ctl (None where not found)."""
+        return find_binaries(self.explicit)
+
+    def available(self) -> Availability:
+        """Return whether both binaries are there and its-reach runs, with its package version."""
+        found = self.binaries()
+        missing = [t for t, p in found.items() if p is None]
+        where = ", ".join(p for p in found.values() if p)
+        if missing:
+            return Availability(
+                False,
+                path=where,
+                message=f"{' and '.join(missing)} not found (use --its PATH, ${ENV_VAR} or PATH)",
+            )
+        rr = run([str(found[REACH]), "--help"], timeout=PROBE_TIMEOUT)
+        if rr.missing or rr.error or rr.timed_out:
+            return Availability(False, path=where, message=rr.describe())
+        m = _VERSION.search(rr.stderr + "\n" + rr.stdout)
+        return Availability(True, version=m.group(1) if m else "", path=where)
+
+    def check(
+        self,
+        target: Target,
+        queries: Sequence[Query],
+        *,
+        assumption: str = COMMANDS_FINISH,
+        timeout: float | None = None,
+    ) -> list[Result]:
+        """Return one Result per query, in order; a tool failure is a verdict, not an exception."""
+        from ..export.gal import export_gal
+
+        fair = bool(justice_for(target, assumption))
+        try:
+            export = export_gal(target, queries, assumption)
+        except ExportError as exc:
+            return uniform(
+                queries,
+                Status.UNSUPPORTED,
+                backend=self.name,
+                assumption=assumption,
+                message=f"GAL export: {exc}",
+            )
+        todo = [q for q in queries if not (fair and needs_fairness(q.formula))]
+        wanted = {q.id for q in todo}
+        live = [p for p in export.properties if not p.refused and p.query_id in wanted]
+        ctl_props = [p for p in live if p.file == ".ctl"]
+        prop_props = [p for p in live if p.file == ".prop"]
+        found = self.binaries()
+        parts: dict[str, PartVerdict] = {}
+        budget = DEFAULT_TIMEOUT if timeout is None else timeout
+        spent = 0.0
+        states: int | None = None
+        with tempfile.TemporaryDirectory(prefix="grafcet2smv-gal-") as d:
+            (Path(d) / "model.gal").write_text(export.text, encoding="utf-8")
+            for suffix, text in export.companions.items():
+                (Path(d) / f"model{suffix}").write_text(text, encoding="utf-8")
+            for tool, props in ((REACH, prop_props), (CTL, ctl_props)):
+                if not props:
+                    continue
+                binary = found[tool]
+                if binary is None:
+                    msg = f"{tool} not found (use --its PATH, ${ENV_VAR} or PATH)"
+                    parts.update({p.name: PartVerdict(Status.TOOL_ERROR, msg) for p in props})
+                    continue
+                left = max(budget - spent, 0.0)
+                if tool == REACH:
+                    rr = run(reach_command(binary, "model.gal", "model.prop"), timeout=left, cwd=d)
+                    parts.update(interpret_reach(rr, props, export.backmap))
+                    states = states if states is not None else parse_reach_output(rr.stdout).states
+                else:
+                    rr = run(ctl_command(binary, "model.gal", "model.ctl"), timeout=left, cwd=d)
+                    parts.update(interpret_ctl(rr, props))
+                    states = states if states is not None else parse_ctl_output(rr.stdout).states
+                spent += rr.time_s
+        return combine_parts(
+            queries,
+            export.properties,
+            parts,
+            backend=self.name,
+            assumption=assumption,
+            fair=fair,
+            time_s=spent,
+            states=states,
+        )
