@@ -57,8 +57,8 @@ Value = bool | int | str
 
 
 def formula_text(q: Query) -> str:
-    """Return the query's formula in NuSMV notation."""
-    return s.to_text(q.formula) if q.formula is not None else q.text
+    """Return the query's formula as written, else in NuSMV notation (as the embedded checker)."""
+    return q.text or s.to_text(q.formula)
 
 
 def uniform(

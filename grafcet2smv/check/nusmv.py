@@ -298,9 +298,9 @@ def to_trace(trace: SmvTrace, backmap: Mapping[str, ElementLike], kind: str) -> 
 
     The event that leads to a stable state is the input of the first NuSMV
     step after the previous stable state (the inputs are held during a
-    transient evolution). A lasso's last NuSMV state repeats its loop state;
-    it is dropped when it maps to the same GRAFCET state, so that the path
-    continues at ``loop_start`` after the last state.
+    transient evolution). A lasso's last state repeats its loop state
+    ``states[loop_start]``, as NuSMV prints it (and as the embedded checker
+    builds its lassos).
     """
     keep = stable_indices(trace, backmap)
     states: list[TraceState] = []
@@ -311,20 +311,8 @@ def to_trace(trace: SmvTrace, backmap: Mapping[str, ElementLike], kind: str) -> 
         ts = trace_state(st.values, inputs, backmap)
         states.append(ts)
     loop = trace.loop_start
-    loop_start: int | None = None
-    if loop is not None:
-        loop_start = next((n for n, i in enumerate(keep) if i >= loop), None)
-        if (
-            loop_start is not None
-            and loop_start < len(states) - 1
-            and _same_state(states[-1], states[loop_start])
-        ):
-            states.pop()
+    loop_start = None if loop is None else next((n for n, i in enumerate(keep) if i >= loop), None)
     return Trace(kind, tuple(states), loop_start)
-
-
-def _same_state(a: TraceState, b: TraceState) -> bool:
-    return a.active == b.active and a.values == b.values and a.error == b.error
 
 
 # ---------------------------------------------------------------- interpretation

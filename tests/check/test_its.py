@@ -1,4 +1,4 @@
-"""The ITS-Tools adapter on recorded its-ctl / its-reach outputs (../shared/fixtures/its-libits-1106fd7)."""
+"""The ITS-Tools adapter on recorded its-ctl / its-reach outputs (fixtures/its-libits-1106fd7)."""
 
 from __future__ import annotations
 

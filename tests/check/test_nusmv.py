@@ -134,9 +134,10 @@ def test_handover_trace_mapped_to_grafcet_states() -> None:
     assert dict(t.states[10].values) == {"cond": True}
     assert dict(t.states[10].inputs)["15Finished"] is True
     assert t.states[11].active == frozenset({"16", "21"})
-    # 1.26 repeats the loop state 1.25 and is dropped: the path loops on the last state
-    assert len(t.states) == 25 and t.loop_start == 24
-    assert t.states[24].active == frozenset()
+    # 1.26 repeats the loop state 1.25: the lasso ends where its loop starts
+    assert len(t.states) == 26 and t.loop_start == 24
+    assert t.states[24].active == frozenset() == t.states[25].active
+    assert t.states[25].values == t.states[24].values
     assert all(st.error is None for st in t.states)
 
 
@@ -166,7 +167,8 @@ def test_deadlock_verdicts_and_lasso() -> None:
     assert lasso.states[2].inputs["f21"] is True and lasso.states[3].inputs["f11"] is True
     assert lasso.states[3].inputs["f21"] is False
     t = to_trace(lasso, backmap_of(fixture("deadlock.smv")), "counterexample")
-    assert t.loop_start == 1 and len(t.states) == 4  # 4.5 repeats 4.2
+    assert t.loop_start == 1 and len(t.states) == 5
+    assert t.states[4].active == t.states[1].active  # 4.5 repeats 4.2
     assert t.states[1].active == frozenset({"11", "21"})
     assert dict(t.states[1].values) == {"c12": False, "c22": False}
 
