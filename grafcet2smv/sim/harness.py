@@ -74,6 +74,7 @@ class SimResult:
     trajectories: dict[str, list[tuple[float, float, float, float, float]]]
     slowed: dict[str, list[tuple[float, float]]]
     areas: dict[str, tuple[tuple[float, float], ...]]
+    guarded: dict[str, tuple[tuple[float, float], ...]]
     objects: dict[str, tuple[float, float, float]]
     replans: dict[str, int]
     ticks: list[dict[str, Any]] = field(default_factory=list)
@@ -114,9 +115,10 @@ class Harness:
         }
         self.notifier = Notifier(list(sinks or []))
         self.notifier.add(self._on_event)
+        self.guarded = {a: _inflated(r, scenario.guards.buffer) for a, r in self.area_rings.items()}
         self.guard = Guard(
             ruleset,
-            [AreaShape(a, r) for a, r in self.area_rings.items()],
+            [AreaShape(a, r) for a, r in self.guarded.items()],
             horizon=scenario.guards.horizon,
             stale_after=scenario.guards.stale_after,
             notifier=self.notifier,
@@ -278,12 +280,17 @@ class Harness:
     def _apply(self, tick: GuardTick) -> None:
         for vid, veh in self.vehicles.items():
             sp = tick.setpoints.get(vid)
+            veh.hold, veh.loiter = False, False
             if not self.opt.guards or sp is None:
-                veh.limit, veh.loiter = None, False
                 continue
-            veh.limit, veh.loiter = sp.speed, sp.loiter
-            if sp.speed is not None and sp.speed < veh.cruise:
-                self.slowed[vid].append((veh.x, veh.y))
+            if sp.failsafe:
+                veh.hold, veh.loiter = True, sp.loiter
+                continue
+            veh.loiter = sp.loiter
+            if sp.speed is not None:
+                if sp.speed < min(veh.cruise, veh.guard_speed if veh.guard_speed is not None else veh.cruise):
+                    self.slowed[vid].append((veh.x, veh.y))
+                veh.set_guard_speed(sp.speed)
 
     def _record(self, tick: GuardTick) -> None:
         sig = frozenset((c.rule, c.predicate, c.subject) for c in tick.result.conclusions)
@@ -353,6 +360,7 @@ class Harness:
             trajectories=self.traj,
             slowed=self.slowed,
             areas=self.area_rings,
+            guarded=self.guarded,
             objects=dict(self.objects),
             replans={v: veh.replans for v, veh in self.vehicles.items()},
             ticks=self.ticks,
@@ -368,6 +376,13 @@ def _tick_record(guard: Guard, tick: GuardTick) -> dict[str, Any]:
             {(c.rule, c.predicate, c.subject, _jsonable(c.value)) for c in tick.result.conclusions}
         ),
     }
+
+
+def _inflated(ring: tuple[tuple[float, float], ...], buffer: float) -> tuple[tuple[float, float], ...]:
+    if buffer <= 0:
+        return ring
+    poly = Polygon(ring).buffer(buffer, join_style="mitre", mitre_limit=2.0)
+    return tuple((round(float(x), 6), round(float(y), 6)) for x, y in poly.exterior.coords[:-1])
 
 
 def _jsonable(v: Any) -> Any:

@@ -29,6 +29,10 @@ def draw(res: SimResult, sc: Scenario, kinds: dict[str, str], title: str, out: P
                 ha="center", fontsize=9)
     for aid, ring in res.areas.items():
         ax.add_patch(Patch(ring, closed=True, fc="tab:red", alpha=0.18, ec="tab:red", lw=2, hatch="//"))
+        guarded = res.guarded.get(aid, ring)
+        if guarded != ring:
+            ax.add_patch(Patch(guarded, closed=True, fill=False, ec="tab:red", lw=1, ls=":",
+                               label="guarded boundary (area + buffer)" if aid == next(iter(res.areas)) else None))
         cx = sum(p[0] for p in ring) / len(ring)
         cy = sum(p[1] for p in ring) / len(ring)
         ax.text(cx, cy, f"restricted\n{aid}", color="darkred", ha="center", va="center", fontsize=10, weight="bold")

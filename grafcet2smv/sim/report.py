@@ -63,6 +63,9 @@ def summary_lines(data: dict[str, Any]) -> list[str]:
     ]
     if data["error"]:
         lines.append(f"  GRAFCET error: {data['error']}")
+    if not data["safe"]:
+        n = sum(m["entries"] for by in data["vehicles"].values() for m in by.values())
+        lines.append(f"  UNSAFE: {n} entr{'y' if n == 1 else 'ies'} into a restricted area")
     if not data["delivered"]:
         lines.append("  the objects did not reach the target area")
     for vid, by in data["vehicles"].items():

@@ -69,9 +69,15 @@ class VehicleSetup(_Frozen):
 
 
 class Guards(_Frozen):
-    """Guard parameters: prediction horizon (s), staleness limit (s), reaction options."""
+    """Guard parameters: horizon (s), staleness limit (s), guarded buffer around areas (m), reactions.
+
+    ``buffer`` inflates each restricted area for the guards (the vehicle's
+    reference point must stay that far out so its body stays out); ``margin``
+    is how far the vehicles' planners keep from an area they know.
+    """
 
     horizon: Positive = 2.0
+    buffer: Annotated[float, Field(ge=0)] = 0.0
     stale_after: Positive = 0.5
     replan_on_fault: bool = True
     margin: Annotated[float, Field(ge=0)] = 0.4

@@ -34,7 +34,8 @@ class Vehicle:
     path: list[Point2] = field(default_factory=list)
     goal_z: float | None = None
     cruise: float = 0.0
-    limit: float | None = None
+    guard_speed: float | None = None  # the guards' latched speed setpoint (m/s)
+    hold: bool = False  # fail-safe: stand still (or hover) for this tick
     loiter: bool = False
     known_areas: dict[str, Polygon] = field(default_factory=dict)
     margin: float = 0.4
@@ -65,6 +66,7 @@ class Vehicle:
     def go_to(self, goal: Point2, speed: float, z: float | None = None) -> None:
         """Plan a path to ``goal`` around the known areas and cruise at ``speed``."""
         self.cruise = min(speed, self.max_speed)
+        self.guard_speed = None  # a new speed command supersedes the guards' setpoint
         self.path = list(plan_path((self.x, self.y), goal, list(self.known_areas.values()), self.margin))
         if z is not None and self.airborne_kind:
             self.goal_z = z
@@ -78,7 +80,12 @@ class Vehicle:
         if goal is not None:
             self.path = list(plan_path((self.x, self.y), goal, list(self.known_areas.values()), self.margin))
             self.replans += 1
+            self.guard_speed = None
         return True
+
+    def set_guard_speed(self, speed: float) -> None:
+        """Latch the guards' speed setpoint: it stays until a new speed command or a replan."""
+        self.guard_speed = speed if self.guard_speed is None else min(self.guard_speed, speed)
 
     def stop(self) -> None:
         """Drop the path; the vehicle brakes to a standstill."""
@@ -101,15 +108,15 @@ class Vehicle:
         v = min(self.cruise, self.max_speed, math.sqrt(2 * self.setup.decel * self._remaining()))
         if not self.airborne_kind:
             v *= max(0.0, math.cos(heading_error)) ** 2  # a unicycle turns (in place) before it drives
-        if self.limit is not None:
-            v = min(v, self.limit)
-        if self.loiter:
+        if self.guard_speed is not None:
+            v = min(v, self.guard_speed)
+        if self.loiter or self.hold:
             v = 0.0
         return max(v, 0.0)
 
     def step(self, dt: float) -> None:
         """Advance the vehicle by ``dt`` seconds."""
-        if self.airborne_kind and self.goal_z is not None and not self.loiter:
+        if self.airborne_kind and self.goal_z is not None and not (self.loiter or self.hold):
             dz = self.goal_z - self.z
             self.z = self.goal_z if abs(dz) <= CLIMB_RATE * dt else self.z + math.copysign(CLIMB_RATE * dt, dz)
         if not self.path:

@@ -22,8 +22,7 @@ class World:
     """A pybullet client holding the scene; ``close`` disconnects it."""
 
     def __init__(self, scenario: Scenario, areas: dict[str, Sequence[tuple[float, float]]], gui: bool = False) -> None:
-        import pybullet as p
-
+        p = _import_pybullet()
         self.p: Any = p
         self.cid: int = p.connect(p.GUI if gui else p.DIRECT)
         self.gui = gui
@@ -101,6 +100,25 @@ class World:
             self.p.disconnect(physicsClientId=self.cid)
         except Exception:  # already disconnected (GUI window closed)
             pass
+
+
+def _import_pybullet() -> Any:
+    """Return the pybullet module, keeping its C-level build banner off stderr."""
+    import os
+    import sys
+
+    if "pybullet" in sys.modules:
+        return sys.modules["pybullet"]
+    sys.stderr.flush()
+    saved = os.dup(2)
+    try:
+        with open(os.devnull, "w") as null:
+            os.dup2(null.fileno(), 2)
+            import pybullet
+    finally:
+        os.dup2(saved, 2)
+        os.close(saved)
+    return pybullet
 
 
 def _along(polygon: Sequence[tuple[float, float]], spacing: float) -> list[tuple[float, float]]:

@@ -12,5 +12,5 @@ pylons: [pylons]
 vehicles:
   - {id: ugv, start: [0.0, 0.0, 0.0], heading: 0.0, max_speed: 1.5, ignore_areas: [pylons]}
   - {id: uav, start: [12.0, 0.0, 0.0], max_speed: 3.0, cruise_altitude: 2.0}
-guards: {horizon: 2.0, stale_after: 0.5, replan_on_fault: true, margin: 0.4}
+guards: {horizon: 2.0, stale_after: 0.5, buffer: 0.4, margin: 0.8, replan_on_fault: true}
 timing: {dt: 0.02, max_time: 180.0, grab_time: 1.0}
