@@ -97,7 +97,8 @@ def columns_of(
 
 
 def _step_size(name: str) -> tuple[float, float]:
-    return max(STEP, width(name, FONT) + 12), STEP
+    w = max(STEP, width(name, FONT) + 18)
+    return w, (w if w <= 56 else STEP)  # a square; a long name makes a flat box
 
 
 _ActionText = tuple[tuple[str, ...], str | None, str, str]  # lines, when, title, variable
@@ -260,7 +261,7 @@ def _place_nodes(
                         mark = ((mx, m1), (mx, m2), (mx - 3.5, base), (mx, tip), (mx + 3.5, base))
                         geom.stored_box[(name, var)] = (ax + bw, ay + bh / 2)
                     actions.append(
-                        ActionShape(ax, ay, bw, bh, labels, when, mark, ax + CELL, title)
+                        ActionShape(name, ax, ay, bw, bh, labels, when, mark, ax + CELL, title)
                     )
                     ay += bh
                 geom.step_bottom[name] = y0 + max(h, ay - y0)

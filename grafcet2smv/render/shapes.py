@@ -36,6 +36,7 @@ class StepShape:
 class ActionShape:
     """An action box to the right of a step; stored actions carry an ↑/↓ cell (IEC 60848)."""
 
+    step: str
     x: float
     y: float
     w: float

@@ -29,8 +29,9 @@ def width(text: str, size: float) -> float:
 
 
 def printable(text: str) -> str:
-    """Return ``text`` with line breaks as spaces and characters XML 1.0 forbids as U+FFFD."""
-    return _XML_BAD.sub("\ufffd", text.replace("\r\n", " ").replace("\n", " ").replace("\r", " "))
+    """Return ``text`` with breaks and tabs as spaces, characters XML 1.0 forbids as U+FFFD."""
+    flat = text.replace("\r\n", " ").replace("\n", " ").replace("\r", " ").replace("\t", " ")
+    return _XML_BAD.sub("\ufffd", flat)
 
 
 def wrap(text: str, limit: int) -> tuple[str, ...]:
@@ -47,12 +48,12 @@ def wrap(text: str, limit: int) -> tuple[str, ...]:
     line = ""
     for c in chunks:
         if line and cells(line + c) > limit:
-            lines.append(line.rstrip())
-            line = c.lstrip()
+            lines.append(line.rstrip(" "))
+            line = c.lstrip(" ")
         else:
             line += c
     if line or not lines:
-        lines.append(line.rstrip())
+        lines.append(line.rstrip(" "))
     return tuple(lines)
 
 
