@@ -1,0 +1,253 @@
+"""Return the happens-before analysis of a mission plan: its precedence graph, deadlocks and overlaps.
+
+Points of a plan's run: ``P(m, k)`` = "mission m has entered its k-th command"
+(k = 1..n), ``P(m, n+1)`` = "mission m has ended". Command c at (m, k) starts
+at ``S(c) = P(m, k)`` and finishes at ``E(c) = P(m, k+1)``. Edges: mission order
+``P(m, k) -> P(m, k+1)``, and for each condition "c waits for d",
+``E(d) -> S(c)``. Under docs/semantics.md a stable situation is exactly a
+down-closed set D of points (with ``P(m, 1)`` in D as soon as its conditions
+are, after the first event: the initial step's transition needs no input) —
+the reachable states of the plan GRAFCET are these sets, and:
+
+- a point is *live* (happens on some run, and on every fair run) iff it is not
+  reachable from a cycle; Kahn's algorithm removes exactly the live points;
+- a and b may be active in one stable situation iff S(a), S(b) are live,
+  E(a) does not precede S(b) and E(b) does not precede S(a) (the least
+  state containing S(a) and S(b) is the closure of their ancestors).
+
+Linear in the plan size for the graph and liveness; one backward search per
+precedence query.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+
+from ..plan.model import Plan
+
+
+@dataclass(frozen=True)
+class Wait:
+    """One condition edge of a cycle: ``waiter`` waits for ``awaited``; ``after`` is where the cycle enters the awaited mission."""
+
+    waiter: str
+    awaited: str
+    after: str  # the command of the awaited mission the cycle comes from (== awaited when direct)
+
+
+@dataclass(frozen=True)
+class HappensBefore:
+    """The precedence graph of a plan, with its live points in a topological order."""
+
+    plan: Plan
+    commands: tuple[tuple[str, ...], ...]  # per mission
+    vehicles: tuple[str, ...]
+    offset: tuple[int, ...]  # node of P(m, 1)
+    where: dict[str, tuple[int, int]]  # command -> (mission, k from 1)
+    cpred: tuple[tuple[int, ...], ...]  # node -> condition predecessors
+    csucc: tuple[tuple[int, ...], ...]  # node -> condition successors
+    mission_of_node: tuple[int, ...]
+    order: tuple[int, ...]  # live nodes, topologically sorted
+    live: bytes  # 1 where live
+
+    @property
+    def size(self) -> int:
+        return len(self.mission_of_node)
+
+    def node(self, m: int, k: int) -> int:
+        """Return the node of P(m, k)."""
+        return self.offset[m] + k - 1
+
+    def k_of(self, x: int) -> int:
+        """Return k of the point x = P(m, k)."""
+        return x - self.offset[self.mission_of_node[x]] + 1
+
+    def start(self, cmd: str) -> int:
+        """Return S(cmd)."""
+        m, k = self.where[cmd]
+        return self.node(m, k)
+
+    def end(self, cmd: str) -> int:
+        """Return E(cmd)."""
+        m, k = self.where[cmd]
+        return self.node(m, k + 1)
+
+    def ended(self, m: int) -> int:
+        """Return the point where mission m has ended."""
+        return self.node(m, len(self.commands[m]) + 1)
+
+    def is_live(self, x: int) -> bool:
+        """Return True if the point x happens on some run."""
+        return bool(self.live[x])
+
+    def describe(self, x: int) -> str:
+        """Return a point in plan words."""
+        m = self.mission_of_node[x]
+        k = self.k_of(x)
+        cmds = self.commands[m]
+        return f"{self.vehicles[m]} ended" if k > len(cmds) else f"{cmds[k - 1]} starts"
+
+    def ancestors(self, targets: Iterable[int], stop: tuple[int, int] | None = None) -> dict[int, int]:
+        """Return, per mission, the highest k with P(m, k) preceding-or-equal some target.
+
+        With ``stop=(m, k)`` the search ends as soon as P(m, k) is found.
+        """
+        reach: dict[int, int] = {}
+        stack = list(targets)
+        while stack:
+            x = stack.pop()
+            m = self.mission_of_node[x]
+            k = self.k_of(x)
+            lo = reach.get(m, 0)
+            if k <= lo:
+                continue
+            reach[m] = k
+            if stop is not None and m == stop[0] and k >= stop[1]:
+                return reach
+            base = self.offset[m]
+            for j in range(lo + 1, k + 1):
+                stack.extend(self.cpred[base + j - 1])
+        return reach
+
+    def precedes(self, x: int, y: int) -> bool:
+        """Return True if point x must happen before (or with) point y."""
+        m, k = self.mission_of_node[x], self.k_of(x)
+        return self.ancestors([y], stop=(m, k)).get(m, 0) >= k
+
+    def may_overlap(self, a: str, b: str) -> bool:
+        """Return True if commands a and b are active together in some reachable stable situation."""
+        if a == b or self.where[a][0] == self.where[b][0]:
+            return False
+        sa, sb = self.start(a), self.start(b)
+        if not (self.is_live(sa) and self.is_live(sb)):
+            return False
+        return not self.precedes(self.end(a), sb) and not self.precedes(self.end(b), sa)
+
+    def closure(self, targets: Iterable[int]) -> dict[int, int]:
+        """Return the least reachable state (positions per mission) in which every target point has happened."""
+        reach = self.ancestors(targets)
+        done = set()
+        for m, k in reach.items():
+            done.update(range(self.offset[m], self.offset[m] + k))
+        for m in range(len(self.commands)):  # urgency: P(m, 1) happens once its conditions have
+            if reach.get(m, 0) == 0 and all(p in done for p in self.cpred[self.offset[m]]):
+                reach[m] = 1
+        return reach
+
+    def dead_nodes(self) -> list[int]:
+        """Return the points that never happen (on or after a cycle)."""
+        return [x for x in range(self.size) if not self.live[x]]
+
+    def cycles(self) -> list[list[Wait]]:
+        """Return one cycle per strongly connected component of the dead points, as condition edges."""
+        import networkx as nx
+
+        dead = self.dead_nodes()
+        if not dead:
+            return []
+        g = nx.DiGraph()
+        dead_set = set(dead)
+        for x in dead:
+            for y in self._succ(x):
+                if y in dead_set:
+                    g.add_edge(x, y)
+        out = []
+        for comp in sorted(nx.strongly_connected_components(g), key=min):
+            if len(comp) == 1 and not g.has_edge(next(iter(comp)), next(iter(comp))):
+                continue
+            cyc = nx.find_cycle(g.subgraph(comp), source=min(comp))
+            out.append(self._waits([u for u, _ in cyc]))
+        return out
+
+    def _succ(self, x: int) -> list[int]:
+        m = self.mission_of_node[x]
+        nxt = [x + 1] if self.k_of(x) <= len(self.commands[m]) else []
+        return nxt + list(self.csucc[x])
+
+    def _waits(self, nodes: Sequence[int]) -> list[Wait]:
+        """Return the condition edges of a cycle given as its nodes in order."""
+        n = len(nodes)
+        edges = [(nodes[i], nodes[(i + 1) % n]) for i in range(n)]
+        waits: list[tuple[str, str]] = []
+        for x, y in edges:
+            mission_edge = y == x + 1 and self.mission_of_node[x] == self.mission_of_node[y]
+            if y in self.csucc[x] and not mission_edge:
+                awaited = self.commands[self.mission_of_node[x]][self.k_of(x) - 2]
+                waiter = self.commands[self.mission_of_node[y]][self.k_of(y) - 1]
+                waits.append((waiter, awaited))
+        return [Wait(w, d, waits[i - 1][0]) for i, (w, d) in enumerate(waits)]
+
+
+def build(plan: Plan) -> HappensBefore:
+    """Return the happens-before graph of a plan, its live points and their topological order (Kahn)."""
+    commands = tuple(tuple(c.id for c in m.commands) for m in plan.missions)
+    vehicles = tuple(m.vehicle for m in plan.missions)
+    offset = []
+    mission_of_node: list[int] = []
+    where: dict[str, tuple[int, int]] = {}
+    total = 0
+    for m, cmds in enumerate(commands):
+        offset.append(total)
+        mission_of_node.extend([m] * (len(cmds) + 1))
+        for k, c in enumerate(cmds, start=1):
+            where[c] = (m, k)
+        total += len(cmds) + 1
+    cpred: list[list[int]] = [[] for _ in range(total)]
+    csucc: list[list[int]] = [[] for _ in range(total)]
+    for mission in plan.missions:
+        for c in mission.commands:
+            if not c.conditions:
+                continue
+            m, k = where[c.id]
+            s = offset[m] + k - 1
+            for d in c.conditions:
+                md, kd = where[d]
+                e = offset[md] + kd  # E(d) = P(md, kd + 1)
+                cpred[s].append(e)
+                csucc[e].append(s)
+    indeg = [len(p) for p in cpred]
+    for m, cmds in enumerate(commands):
+        for j in range(1, len(cmds) + 1):
+            indeg[offset[m] + j] += 1
+    last = set(offset[m] + len(cmds) for m, cmds in enumerate(commands))
+    stack = [x for x in range(total) if indeg[x] == 0]
+    order: list[int] = []
+    while stack:
+        x = stack.pop()
+        order.append(x)
+        succ = csucc[x]
+        if x not in last:
+            indeg[x + 1] -= 1
+            if indeg[x + 1] == 0:
+                stack.append(x + 1)
+        for y in succ:
+            indeg[y] -= 1
+            if indeg[y] == 0:
+                stack.append(y)
+    live = bytearray(total)
+    for x in order:
+        live[x] = 1
+    return HappensBefore(
+        plan,
+        commands,
+        vehicles,
+        tuple(offset),
+        where,
+        tuple(tuple(p) for p in cpred),
+        tuple(tuple(s) for s in csucc),
+        tuple(mission_of_node),
+        tuple(order),
+        bytes(live),
+    )
+
+
+def describe_cycle(cycle: Sequence[Wait], hb: HappensBefore) -> str:
+    """Return a cycle of waits in plan words."""
+    parts = []
+    for w in cycle:
+        text = f"{w.waiter} waits for {w.awaited}"
+        if w.after != w.awaited:
+            text += f", which finishes only once {w.after} has started"
+        parts.append(text)
+    return "; ".join(parts)

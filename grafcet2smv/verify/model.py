@@ -1,0 +1,96 @@
+"""Return what ``verify`` produces for one plan: a PlanReport of plain values, for the report writers."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from ..check.verdict import Result, Status
+from ..errors import EXIT_OK, EXIT_TOOL_ERROR, EXIT_VIOLATED
+
+ENGINES = ("auto", "static", "mc", "both")
+
+
+@dataclass(frozen=True)
+class VerifyOptions:
+    """How to verify a plan."""
+
+    library: str | None = None  # a property library folder; None: the shipped one
+    properties: tuple[str, ...] = ()  # pattern or instance ids; empty: the library's default set
+    backend: str = "embedded"
+    engine: str = "auto"  # auto: static where exact, model checking for the rest
+    cross_check: bool = False  # run both engines where both apply and compare
+    assume: str | None = None  # override the patterns' assumptions
+    timeout: float | None = None  # per model-checking call, seconds
+    jobs: int = 1
+
+
+@dataclass(frozen=True)
+class Rule:
+    """A property pattern as the reports show it (a SARIF rule)."""
+
+    id: str
+    title: str
+    description: str
+    rationale: str
+    severity: str
+    kind: str
+    source: str  # the pattern file
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """The verdict of one instantiated property."""
+
+    id: str
+    rule: str  # the pattern id
+    title: str
+    kind: str
+    severity: str
+    commands: tuple[str, ...]
+    vehicles: tuple[str, ...]
+    formula: str  # CTL text for ctl properties; the check for the others
+    engine: str  # "structural" | "static" | "mc" | "both"
+    result: Result
+    explanation: tuple[str, ...] = ()  # the trace in plan words
+    cross: Result | None = None  # the other engine's verdict under --cross-check
+
+    @property
+    def status(self) -> Status:
+        return self.result.status
+
+
+@dataclass(frozen=True)
+class Finding:
+    """A fact the static analysis found about the plan (a deadlock cycle, a command that never starts)."""
+
+    kind: str
+    message: str
+    commands: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class PlanReport:
+    """Everything verify found about one plan."""
+
+    path: str
+    name: str
+    outcomes: tuple[Outcome, ...]
+    rules: tuple[Rule, ...]
+    findings: tuple[Finding, ...] = ()
+    warnings: tuple[str, ...] = ()
+    command_lines: dict[str, int] = field(default_factory=dict)  # command id -> line in the plan file
+    time_s: float = 0.0
+
+    @property
+    def exit_code(self) -> int:
+        return exit_code([self])
+
+
+def exit_code(reports: list[PlanReport] | tuple[PlanReport, ...]) -> int:
+    """Return 1 if a property is violated, else 3 if a verdict is inconclusive, else 0."""
+    statuses = {o.status for r in reports for o in r.outcomes}
+    if Status.VIOLATED in statuses:
+        return EXIT_VIOLATED
+    if statuses - {Status.HOLDS}:
+        return EXIT_TOOL_ERROR
+    return EXIT_OK
