@@ -1,4 +1,4 @@
-"""The reference semantics (grafcet/semantics.py) on the handover GRAFCET and on small hand-built ones.
+"""The reference semantics (grafcet/semantics.py) on the handover GRAFCET and small hand-built ones.
 
 Spec §2: one external event fires every firable transition at once and repeats
 with the same inputs until stable; stored actions are evaluated on the values
@@ -77,9 +77,9 @@ def _class_vectors(pg: PlanGrafcet, sit: Situation) -> list[dict[str, bool]]:
     stops at the first false one: only the length of that run of trues matters
     (the rest are set both ways, to be safe).
     """
-    g, tr = pg.grafcet, pg.trace
+    tr = pg.trace
     per_mission = []
-    for vehicle, steps in tr.mission_steps.items():
+    for steps in tr.mission_steps.values():
         here = [s for s in steps if s in sit.active]
         cmds = [tr.steps[s].command for s in steps[1:]]
         start = tr.steps[here[0]].position if here else len(cmds)
