@@ -116,22 +116,30 @@ def needs_fairness(f: s.Formula) -> bool:
     return any(isinstance(g, s.AF | s.AU | s.EG) for g in s.subformulas(f))
 
 
+ERROR_CODE = "aux_err"  # the exports' error sink code: 1 conflict, 2 range, 3 unstable
+ERROR_CODES = {1: "conflict", 2: "range", 3: "unstable"}
+
+
 def trace_state(
     values: Mapping[str, Value],
     inputs: Mapping[str, Value],
     backmap: Mapping[str, ElementLike],
+    *,
+    event: bool = True,
 ) -> TraceState:
     """Return a tool's valuation of exported identifiers as a GRAFCET TraceState.
 
     Steps (kind "step") that are true are the active steps; "internal" values
-    are kept; "input" values (from the event, or from state copies of the
-    previous inputs) form the event; a true "flag" marks the error sink.
+    are kept; "input" values (latched in the state, or the tool's input
+    variables ``inputs``) form the event that led here, unless ``event`` is
+    False (the initial state); a true "flag" marks an error sink, of the kind
+    the export's error code tells (range errors share the conflict flag).
     Outputs, transitions and auxiliary identifiers are not part of a state.
     """
     active: set[str] = set()
     internal: dict[str, bool | int] = {}
-    event: dict[str, bool | int] = {}
-    error: str | None = None
+    latched: dict[str, bool | int] = {}
+    flags: set[str] = set()
     for ident, value in values.items():
         el = backmap.get(ident)
         if el is None:
@@ -141,21 +149,26 @@ def trace_state(
         elif el.kind == "internal" and not isinstance(value, str):
             internal[el.name] = value
         elif el.kind == "flag" and _truth(value):
-            kind = (
-                el.name if el.name in ERROR_FLAGS else "conflict" if el.name == "error" else el.name
-            )
-            error = kind if error is None else error
+            flags.add(el.name)
         elif el.kind == "input" and not isinstance(value, str):
-            event.setdefault(el.name, value)
+            latched[el.name] = value
     for ident, value in inputs.items():
         el = backmap.get(ident)
         if el is not None and el.kind == "input" and not isinstance(value, str):
-            event[el.name] = value
+            latched[el.name] = value
+    error: str | None = None
+    code = values.get(ERROR_CODE)
+    if isinstance(code, int) and not isinstance(code, bool) and code in ERROR_CODES:
+        error = ERROR_CODES[code]
+    elif flags & set(ERROR_FLAGS):
+        error = next(f for f in ERROR_FLAGS if f in flags)
+    elif flags:
+        error = "conflict" if "error" in flags else sorted(flags)[0]
     return TraceState(
         frozenset(active),
         tuple(sorted(internal.items())),
         error,
-        tuple(sorted(event.items())),
+        tuple(sorted(latched.items())) if event else (),
     )
 
 

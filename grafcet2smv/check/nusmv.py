@@ -277,41 +277,52 @@ def match_verdicts(props: Sequence[PropertyLike], output: SmvOutput) -> dict[str
     return out
 
 
-def stable_indices(trace: SmvTrace, backmap: Mapping[str, ElementLike]) -> list[int]:
+STABLE_MARK = "aux_stable"  # export.smv: TRUE in the states of the Kripke structure
+
+
+def stable_indices(trace: SmvTrace, backmap: Mapping[str, ElementLike]) -> list[int] | None:
     """Return the indices of the trace states that are states of the Kripke structure (§3).
 
-    The SMV export may encode the transient evolution of one event as several
-    NuSMV steps; it then exposes an auxiliary identifier ``stable`` (kind
-    "aux") that is TRUE exactly in stable situations and error sinks. Without
-    one, every NuSMV state is a stable situation (one step per event).
+    The SMV export runs one NuSMV step per micro-step and defines
+    ``aux_stable``, TRUE exactly in stable situations, error sinks and the
+    initial state (docs/exports.md). A model without it (hand-written, one
+    step per event) has only stable states. None: the marker is in the model
+    but NuSMV did not print it, so stable states cannot be told apart.
     """
-    marker = next(
-        (i for i, el in backmap.items() if el.kind == "aux" and el.name == "stable"), None
-    )
-    if marker is None:
+    if STABLE_MARK not in backmap:
         return list(range(len(trace.states)))
-    return [i for i, st in enumerate(trace.states) if st.values.get(marker) is True]
+    if not any(STABLE_MARK in st.values for st in trace.states):
+        return None
+    return [i for i, st in enumerate(trace.states) if st.values.get(STABLE_MARK) is True]
 
 
-def to_trace(trace: SmvTrace, backmap: Mapping[str, ElementLike], kind: str) -> Trace:
+def to_trace(trace: SmvTrace, backmap: Mapping[str, ElementLike], kind: str) -> Trace | None:
     """Return a NuSMV trace as a Trace of stable states, with the event inputs of each.
 
-    The event that leads to a stable state is the input of the first NuSMV
-    step after the previous stable state (the inputs are held during a
-    transient evolution). A lasso's last state repeats its loop state
-    ``states[loop_start]``, as NuSMV prints it (and as the embedded checker
-    builds its lassos).
+    The event that leads to a stable state is what the inputs hold there: the
+    export latches them into state variables at the event and keeps them
+    through the transient evolution (a hand-written model's IVARs, printed in
+    ``-> Input`` blocks, are read too). A lasso's last state repeats its loop
+    state ``states[loop_start]``, as NuSMV prints it and as the embedded
+    checker builds lassos; when NuSMV's loop starts inside a transient
+    evolution, the stable state that evolution ends in closes the lasso.
     """
     keep = stable_indices(trace, backmap)
+    if keep is None or not keep:
+        return None
     states: list[TraceState] = []
     for n, i in enumerate(keep):
         st = trace.states[i]
-        first_after_prev = keep[n - 1] + 1 if n > 0 else i
-        inputs = trace.states[first_after_prev].inputs if n > 0 else {}
-        ts = trace_state(st.values, inputs, backmap)
-        states.append(ts)
+        ivars = trace.states[keep[n - 1] + 1].inputs if n > 0 else {}
+        states.append(trace_state(st.values, ivars, backmap, event=n > 0))
     loop = trace.loop_start
-    loop_start = None if loop is None else next((n for n, i in enumerate(keep) if i >= loop), None)
+    if loop is None:
+        return Trace(kind, tuple(states), None)
+    loop_start = next((n for n, i in enumerate(keep) if i >= loop), None)
+    if loop_start is None:
+        return Trace(kind, tuple(states), None)  # cannot happen for a NuSMV lasso
+    if keep[-1] != len(trace.states) - 1:
+        states.append(states[loop_start])  # the last NuSMV state is transient
     return Trace(kind, tuple(states), loop_start)
 
 
@@ -429,7 +440,9 @@ def _query_result(
         if not got.holds and trace is None and got.trace is not None:
             # NuSMV always shows why the formula is false: a counterexample
             trace = to_trace(got.trace, backmap, "counterexample")
-            if not got.complete or got is suspect:
+            if trace is None:
+                messages.append(f"{backend}'s trace does not show which states are stable")
+            elif not got.complete or got is suspect:
                 messages.append("the trace may be cut short: the output ended inside it")
     status = combine(statuses)
     if status is Status.VIOLATED and trace is None:

@@ -354,3 +354,156 @@ def test_garbage_missing_and_nonzero_exit() -> None:
 def test_command_line() -> None:
     assert command_line("/opt/NuSMV", "model.smv") == ["/opt/NuSMV", "model.smv"]
     assert command_line("nuXmv", "m.smv", ["-dynamic"]) == ["nuXmv", "-dynamic", "m.smv"]
+
+
+# ---------------------------------------------------------------- end to end, with a fake NuSMV
+
+DATA = Path(__file__).resolve().parents[1] / "data" / "backends"
+
+
+def fake_binary(tmp_path: Path, name: str = "NuSMV", script: str = "fake_nusmv.py") -> Path:
+    """Return an executable ``name`` in ``tmp_path`` that runs a fake tool of tests/data/backends."""
+    import sys
+
+    exe = tmp_path / name
+    exe.write_text(f'#!/bin/sh\nexec "{sys.executable}" "{DATA / script}" "$@"\n')
+    exe.chmod(0o755)
+    return exe
+
+
+def handover_target():
+    from grafcet2smv.check.base import Target
+    from grafcet2smv.ctl.resolve import resolve
+    from grafcet2smv.plan.load import load_plan
+    from grafcet2smv.transform.plan_to_grafcet import plan_to_grafcet
+
+    pg = plan_to_grafcet(
+        load_plan(Path(__file__).resolve().parents[2] / "examples/package_handover.json").plan
+    )
+    texts = {
+        "mutex": "AG !(active(ugv_drop) & active(uav_grab))",
+        "reach": "EF ended(ugv)",
+        "live": "AG AF ended(uav)",
+        "start": "AG !active(ugv_start)",
+    }
+    qs = [Query(k, resolve(parse_ctl(t), pg.grafcet, pg.trace), t) for k, t in texts.items()]
+    return Target.of_plan(pg), qs
+
+
+def test_fake_nusmv_all_true_agrees_with_embedded_on_true_properties(
+    tmp_path: Path, monkeypatch
+) -> None:
+    from grafcet2smv.check.crosscheck import run_backends
+
+    exe = fake_binary(tmp_path)
+    target, qs = handover_target()
+    qs = qs[:3]  # the three that hold
+    monkeypatch.setenv("FAKE_NUSMV_MODE", "honest")
+    cc = run_backends(
+        target, qs, ["embedded", "nusmv"], "commands-finish", 30, {"nusmv": {"path": str(exe)}}
+    )
+    assert [r.status for r in cc.by_backend["nusmv"]] == [Status.HOLDS] * 3
+    assert cc.disagreements == [] and [r.status for r in cc.results] == [Status.HOLDS] * 3
+
+
+def test_fake_nusmv_counterexample_is_mapped_to_stable_states(tmp_path: Path, monkeypatch) -> None:
+    from grafcet2smv.check.crosscheck import run_backends
+    from grafcet2smv.check.explain import replay_problems
+    from grafcet2smv.check.nusmv import NuSMVChecker
+
+    exe = fake_binary(tmp_path)
+    target, qs = handover_target()
+    monkeypatch.setenv("FAKE_NUSMV_FALSE", "q_start")
+    monkeypatch.setenv("FAKE_NUSMV_TRACE", str(DATA / "handover_start.trace"))
+    rs = NuSMVChecker(path=str(exe)).check(target, qs, assumption="commands-finish", timeout=30)
+    assert [r.status for r in rs] == [Status.HOLDS] * 3 + [Status.VIOLATED]
+    t = rs[3].trace
+    assert t is not None and t.kind == "counterexample" and t.loop_start is None
+    # three NuSMV states, two of them stable: the initial one and after the first event
+    assert [st.active for st in t.states] == [frozenset({"10", "20"}), frozenset({"11", "20"})]
+    assert t.states[0].inputs == ()
+    assert dict(t.states[1].inputs)["ugv_startFinished"] is False
+    assert dict(t.states[1].values) == {"ugv_dropDone": False}
+    assert replay_problems(t, target.grafcet) == []
+    # and the embedded checker concludes the same
+    cc = run_backends(
+        target, qs, ["nusmv", "embedded"], "commands-finish", 30, {"nusmv": {"path": str(exe)}}
+    )
+    assert cc.disagreements == []
+
+
+def test_fake_nusmv_lasso(tmp_path: Path, monkeypatch) -> None:
+    from grafcet2smv.check.explain import replay_problems
+    from grafcet2smv.check.nusmv import NuSMVChecker
+
+    exe = fake_binary(tmp_path)
+    target, qs = handover_target()
+    monkeypatch.setenv("FAKE_NUSMV_FALSE", "q_live")
+    monkeypatch.setenv("FAKE_NUSMV_TRACE", str(DATA / "handover_stuck.trace"))
+    (r,) = NuSMVChecker(path=str(exe)).check(target, [qs[2]], assumption="none", timeout=30)
+    assert r.status is Status.VIOLATED and r.assumption == "none"
+    t = r.trace
+    assert t is not None and t.loop_start == 2 and len(t.states) == 4
+    assert all(st.active == frozenset({"11", "20"}) for st in t.states[1:])
+    assert replay_problems(t, target.grafcet) == []
+
+
+@pytest.mark.parametrize(
+    ("mode", "status", "words"),
+    [
+        ("garbage", Status.TOOL_ERROR, "no verdict"),
+        ("syntax", Status.TOOL_ERROR, "syntax error"),
+        ("crash", Status.TOOL_ERROR, "exit code -11"),
+        ("oom", Status.MEMOUT, "Out of memory"),
+    ],
+)
+def test_fake_nusmv_failures_are_never_holds(
+    tmp_path: Path, monkeypatch, mode: str, status: Status, words: str
+) -> None:
+    from grafcet2smv.check.nusmv import NuSMVChecker
+
+    exe = fake_binary(tmp_path)
+    target, qs = handover_target()
+    monkeypatch.setenv("FAKE_NUSMV_MODE", mode)
+    rs = NuSMVChecker(path=str(exe)).check(target, qs, assumption="none", timeout=30)
+    assert [r.status for r in rs] == [status] * len(qs)
+    assert words in rs[0].message
+
+
+def test_fake_nusmv_hang_is_timeout(tmp_path: Path, monkeypatch) -> None:
+    import time
+
+    from grafcet2smv.check.nusmv import NuSMVChecker
+
+    exe = fake_binary(tmp_path)
+    target, qs = handover_target()
+    monkeypatch.setenv("FAKE_NUSMV_MODE", "hang")
+    t0 = time.monotonic()
+    rs = NuSMVChecker(path=str(exe)).check(target, qs, assumption="none", timeout=1.0)
+    assert time.monotonic() - t0 < 15
+    assert [r.status for r in rs] == [Status.TIMEOUT] * len(qs)
+
+
+def test_availability_and_discovery(tmp_path: Path, monkeypatch) -> None:
+    from grafcet2smv.check.base import get_checker
+    from grafcet2smv.check.nusmv import NuSMVChecker
+
+    exe = fake_binary(tmp_path)
+    av = NuSMVChecker(path=str(exe)).available()
+    assert av.found and av.version == "NuSMV 2.5.4" and av.path == str(exe)
+    wrong = NuSMVChecker("nuxmv", path=str(exe)).available()
+    assert "this binary is NuSMV, not nuXmv" in wrong.message
+    monkeypatch.setenv("PATH", str(tmp_path))
+    monkeypatch.delenv("GRAFCET2SMV_NUSMV", raising=False)
+    assert get_checker("nusmv").available().path == str(exe)
+    other = tmp_path / "elsewhere"
+    other.mkdir()
+    monkeypatch.setenv("PATH", str(other))
+    assert not get_checker("nusmv").available().found
+    monkeypatch.setenv("GRAFCET2SMV_NUSMV", str(exe))
+    assert get_checker("nusmv").available().found
+    missing = NuSMVChecker(path=str(tmp_path / "nope"))
+    assert not missing.available().found
+    target, qs = handover_target()
+    rs = missing.check(target, qs, assumption="none", timeout=5)
+    assert all(r.status is Status.TOOL_ERROR and "not found" in r.message for r in rs)
