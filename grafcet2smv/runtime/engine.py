@@ -124,7 +124,7 @@ class CompiledRule:
     def run(self) -> list[tuple[Any, ...]]:
         """Return every binding of the body on the current knowledge base."""
         self.matches = []
-        self.errors = []
+        self.errors.clear()  # the compiled closures hold this very list
         self._entry([None] * self._nslots)
         return self.matches
 
