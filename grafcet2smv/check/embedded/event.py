@@ -168,7 +168,7 @@ def _floyd(enc: Encoding, f: MicroStep, clock: Clock) -> Evolution:
         stable = ~bdd.let(hare, f.fires)
         eq = bdd.true
         for v in tort:
-            eq &= ~(tort[v] ^ hare[v])
+            eq &= bdd.apply("<->", tort[v], hare[v])
         unstable |= ~err & ~stable & eq
         if (stable | err | unstable) == bdd.true:
             return Evolution(hare, err, err & rng, unstable & ~err, n)

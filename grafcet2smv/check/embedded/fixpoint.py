@@ -107,7 +107,7 @@ class Evaluator:
         if isinstance(f, s.Implies):
             return ~self.sat(f.left) | self.sat(f.right)
         if isinstance(f, s.Iff):
-            return ~(self.sat(f.left) ^ self.sat(f.right))
+            return self.bdd.apply("<->", self.sat(f.left), self.sat(f.right))
         if isinstance(f, s.EX):
             return self.ex(self.sat(f.arg))
         if isinstance(f, s.AX):
