@@ -1,0 +1,37 @@
+"""Return what every exporter returns: the text, companion files, back-map and properties."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Element:
+    """What an exported identifier stands for."""
+
+    kind: (
+        str  # "step" | "input" | "internal" | "output" | "transition" | "flag" | "aux" | "property"
+    )
+    name: str  # the GRAFCET name (step "15", variable "ugv_dropDone", query id, ...)
+
+
+@dataclass(frozen=True)
+class ExportedProperty:
+    """One query as exported: its name, text in the tool's syntax, kind and file."""
+
+    query_id: str
+    name: str  # its name/label in the exported files ('' if the format has none)
+    text: str  # the formula as written in the exported file, in the tool's syntax
+    kind: str  # "CTLSPEC" | "INVARSPEC" | "ctl" | "reachable" | "invariant"
+    file: str  # suffix of the file it is in: "" for the main file, ".ctl", ".prop", ...
+    refused: str = ""  # non-empty: why it could not be exported soundly (then in no file)
+
+
+@dataclass(frozen=True)
+class Export:
+    """An exported model: main text, companions by suffix, back-map, properties in file order."""
+
+    text: str
+    companions: dict[str, str]
+    backmap: dict[str, Element]
+    properties: tuple[ExportedProperty, ...]

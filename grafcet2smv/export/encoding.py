@@ -1,0 +1,164 @@
+"""Return what every micro-step encoding of a GRAFCET needs: error analysis, bound, names.
+
+The encodings (SMV, GAL) run one micro-step (the simultaneous firing of all
+firable transitions, IEC 60848 rules 2-4) per tool step, with the inputs of
+the external event latched in state variables. Errors are only encoded when
+the model can produce them:
+
+- a conflict needs a variable with two stored actions of different values;
+- a range error needs an integer variable written by a stored action;
+- instability needs a cycle in the step graph. In an acyclic step graph a
+  firing always removes its lowest-ranked (topological order) upstream step and
+  adds only higher-ranked steps, so the set of active steps strictly decreases
+  in the lexicographic order of ranks and a transient evolution never revisits
+  a situation. With a cycle, an evolution that has fired N times, N being the
+  number of situations (2^|steps| x the internal variables' domains), has
+  visited N + 1 situations and so (pigeonhole) revisits one: being
+  deterministic, it cycles forever. The micro-step counter is bounded by N.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import networkx as nx
+
+from ..errors import ExportError
+from ..grafcet.expr import Expr, edge_inputs
+from ..grafcet.model import Grafcet
+from .base import Element
+from .names import Namer
+
+MAX_BOUND = 2**31 - 2
+
+
+@dataclass(frozen=True)
+class Analysis:
+    """Which errors a GRAFCET can produce, its micro-step bound and its edge inputs."""
+
+    conflict: bool
+    range: bool
+    cyclic: bool
+    bound: int  # micro-step counter bound (0 when not cyclic)
+    edges: tuple[str, ...]  # inputs whose previous value is needed
+
+    @property
+    def errors(self) -> bool:
+        return self.conflict or self.range or self.cyclic
+
+
+def analyse(g: Grafcet) -> Analysis:
+    """Return the error capabilities, bound and edge inputs of ``g``."""
+    by_var: dict[str, set[object]] = {}
+    for a in g.stored_actions:
+        by_var.setdefault(a.variable, set()).add(a.value)
+    conflict = any(len(vals) > 1 for vals in by_var.values())
+    rng = any(not g.variable_by_name[v].is_bool for v in by_var)
+    cyclic = not nx.is_directed_acyclic_graph(g.graph)
+    bound = 0
+    if cyclic:
+        bound = 2 ** len(g.steps)
+        for v in g.internals:
+            vt = v.type
+            bound *= 2 if isinstance(vt, str) else (vt.hi - vt.lo + 1)
+            if bound > MAX_BOUND:
+                break
+        if bound > MAX_BOUND:
+            raise ExportError(
+                f"GRAFCET {g.name!r} has a cyclic step graph and {len(g.steps)} steps: the safe"
+                " micro-step bound (number of situations) exceeds 2^31; not exported"
+            )
+    used: set[str] = set()
+    for tr in g.transitions:
+        used |= edge_inputs(tr.receptivity)
+    for a in g.stored_actions:
+        used |= edge_inputs(a.value)  # type: ignore[arg-type]
+    edges = tuple(v.name for v in g.inputs if v.name in used)
+    return Analysis(conflict, rng, cyclic, bound, edges)
+
+
+@dataclass(frozen=True)
+class ModelNames:
+    """The identifiers of one export, by GRAFCET element, and its back-map."""
+
+    step: dict[str, str]
+    input: dict[str, str]
+    prev: dict[str, str]
+    internal: dict[str, str]
+    output: dict[str, str]
+    trans: dict[str, str]
+    bstep: dict[str, str]
+    bvar: dict[str, str]
+    prop: dict[str, str]
+    namer: Namer
+
+    def aux(self, ident: str, what: str) -> str:
+        """Return the auxiliary identifier ``ident`` recorded in the back-map."""
+        return self.namer.reserve(ident, Element("aux", what))
+
+
+def model_names(g: Grafcet, an: Analysis, query_ids: list[str], with_copies: bool) -> ModelNames:
+    """Return the identifiers of every element of ``g`` and of the queries."""
+    nm = Namer()
+    reqs: list[tuple[str, str, Element]] = []
+    reqs += [("x_", s.name, Element("step", s.name)) for s in g.steps]
+    reqs += [("i_", v.name, Element("input", v.name)) for v in g.inputs]
+    reqs += [("p_", v, Element("aux", f"previous value of input {v}")) for v in an.edges]
+    reqs += [("v_", v.name, Element("internal", v.name)) for v in g.internals]
+    reqs += [("o_", v.name, Element("output", v.name)) for v in g.outputs]
+    reqs += [("t_", t.name, Element("transition", t.name)) for t in g.transitions]
+    if with_copies:
+        reqs += [
+            ("bx_", s.name, Element("aux", f"step {s.name} at the start of the event"))
+            for s in g.steps
+        ]
+        reqs += [
+            ("bv_", v.name, Element("aux", f"{v.name} at the start of the event"))
+            for v in g.internals
+        ]
+    reqs += [("q_", q, Element("property", q)) for q in query_ids]
+    ids = nm.assign(reqs)
+
+    def of(prefix: str, names: list[str]) -> dict[str, str]:
+        return {n: ids[(prefix, n)] for n in names if (prefix, n) in ids}
+
+    steps = [s.name for s in g.steps]
+    internals = [v.name for v in g.internals]
+    return ModelNames(
+        step=of("x_", steps),
+        input=of("i_", [v.name for v in g.inputs]),
+        prev=of("p_", list(an.edges)),
+        internal=of("v_", internals),
+        output=of("o_", [v.name for v in g.outputs]),
+        trans=of("t_", [t.name for t in g.transitions]),
+        bstep=of("bx_", steps),
+        bvar=of("bv_", internals),
+        prop=of("q_", query_ids),
+        namer=nm,
+    )
+
+
+@dataclass(frozen=True)
+class StepChange:
+    """The transitions that deactivate (``pre``) and activate (``post``) one step."""
+
+    step: str
+    leaving: tuple[str, ...]
+    entering: tuple[str, ...]
+
+
+def step_changes(g: Grafcet) -> list[StepChange]:
+    """Return, per step, the transitions with it upstream and downstream."""
+    return [
+        StepChange(
+            s.name,
+            tuple(t.name for t in g.transitions if s.name in t.pre),
+            tuple(t.name for t in g.transitions if s.name in t.post),
+        )
+        for s in g.steps
+    ]
+
+
+def output_definition(g: Grafcet, output: str) -> list[tuple[str, Expr]]:
+    """Return the (step, condition) pairs of the continuous actions writing ``output``."""
+    return [(a.step, a.condition) for a in g.continuous_actions if a.output == output]

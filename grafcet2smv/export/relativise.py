@@ -1,0 +1,71 @@
+"""Return CTL formulas relativised to the stable states of a micro-step encoding.
+
+An encoding whose tool states include transient situations observes the
+GRAFCET's Kripke structure (spec §3) only at stable states ``S``. Every
+transient evolution is finite and deterministic (``encoding`` bounds it), so
+the paths from a stable state correspond one to one to the GRAFCET's paths,
+and (Clarke-Emerson CTL, restricted to observable states):
+
+    EX f    ->  EX E[!S U (S & f)]        AX f  ->  AX A[!S U (S & f)]
+    EF f    ->  EF (S & f)                AF f  ->  AF (S & f)
+    EG f    ->  EG (S -> f)               AG f  ->  AG (S -> f)
+    E[f U g] -> E[(S -> f) U (S & g)]     A[f U g] -> A[(S -> f) U (S & g)]
+
+Atoms are only read at stable states. ``STABLE`` stands for ``S``.
+"""
+
+from __future__ import annotations
+
+from ..ctl import syntax as s
+
+STABLE = s.Flag("stable")
+
+
+def relativise(f: s.Formula, stable: s.Formula = STABLE) -> s.Formula:
+    """Return ``f`` relativised to the states where ``stable`` holds."""
+    S = stable
+
+    def go(x: s.Formula) -> s.Formula:
+        if isinstance(x, s.LEAVES):
+            return x
+        if isinstance(x, s.Not):
+            return s.Not(go(x.arg))
+        if isinstance(x, s.And | s.Or | s.Implies | s.Iff):
+            return type(x)(go(x.left), go(x.right))
+        if isinstance(x, s.EX):
+            return s.EX(s.EU(s.Not(S), s.And(S, go(x.arg))))
+        if isinstance(x, s.AX):
+            return s.AX(s.AU(s.Not(S), s.And(S, go(x.arg))))
+        if isinstance(x, s.EF | s.AF):
+            return type(x)(s.And(S, go(x.arg)))
+        if isinstance(x, s.EG | s.AG):
+            return type(x)(s.Implies(S, go(x.arg)))
+        if isinstance(x, s.EU | s.AU):
+            return type(x)(s.Implies(S, go(x.left)), s.And(S, go(x.right)))
+        raise TypeError(repr(x))
+
+    return go(f)
+
+
+def needs_fairness(f: s.Formula) -> bool:
+    """Return True if fair and unfair CTL may disagree on ``f`` (it has AF, AU or EG).
+
+    Every state of a plan's Kripke structure has a fair path (all commands
+    finishing at every event), so EX, EU (hence EF, AX, AG) are the same on
+    fair and on all paths; only EG (hence AF, AU) differs.
+    """
+    return any(isinstance(g, s.AF | s.AU | s.EG) for g in s.subformulas(f))
+
+
+def invariant_body(f: s.Formula) -> s.Formula | None:
+    """Return p if ``f`` is ``AG p`` with p propositional, else None."""
+    if isinstance(f, s.AG) and s.is_propositional(f.arg):
+        return f.arg
+    return None
+
+
+def reachable_body(f: s.Formula) -> s.Formula | None:
+    """Return p if ``f`` is ``EF p`` with p propositional, else None."""
+    if isinstance(f, s.EF) and s.is_propositional(f.arg):
+        return f.arg
+    return None

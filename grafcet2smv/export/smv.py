@@ -1,0 +1,393 @@
+"""Return a GRAFCET as an SMV model for NuSMV 2.5/2.6 and nuXmv (docs/exports.md).
+
+One SMV step is one micro-step: inputs are state variables latched by the
+external event, then every firable transition fires at once until none is
+(IEC 60848 rules 2-4); ``aux_stable`` marks the states that are states of the
+GRAFCET's Kripke structure (spec §3), and every property is relativised to
+them (``relativise``). Fairness (spec §5) is the event constraint itself:
+``aux_ev`` marks the state an event leads to, which still holds the situation
+the event started from and the event's inputs.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+from ..check.base import Query, Target, justice_for
+from ..ctl import syntax as s
+from ..errors import ExportError
+from ..grafcet.expr import (
+    Add,
+    And,
+    Cmp,
+    Const,
+    Expr,
+    Falling,
+    IntConst,
+    IntExpr,
+    IntVar,
+    Not,
+    Or,
+    Rising,
+    StepVar,
+    Sub,
+    Var,
+)
+from ..grafcet.model import Grafcet, VarKind
+from .base import Element, Export, ExportedProperty
+from .encoding import Analysis, ModelNames, analyse, model_names, output_definition, step_changes
+from .names import comment
+from .relativise import invariant_body, relativise
+from .templating import render
+
+FLAVOURS = ("nusmv", "nuxmv")
+FLAGS = {
+    "stable": "aux_stable",
+    "error": "aux_error",
+    "conflict": "aux_conflict",
+    "unstable": "aux_unstable",
+}
+
+
+def smv_expr(e: Expr | IntExpr, g: Grafcet, n: ModelNames) -> str:
+    """Return a GRAFCET expression in SMV syntax, over the export's identifiers."""
+
+    def go(x: Expr | IntExpr) -> str:
+        if isinstance(x, Const):
+            return "TRUE" if x.value else "FALSE"
+        if isinstance(x, Var | IntVar):
+            kind = g.variable_by_name[x.name].kind
+            if kind == VarKind.INPUT:
+                return n.input[x.name]
+            return n.internal[x.name] if kind == VarKind.INTERNAL else n.output[x.name]
+        if isinstance(x, StepVar):
+            return n.step[x.step]
+        if isinstance(x, Rising):
+            return f"({n.input[x.name]} & !{n.prev[x.name]})"
+        if isinstance(x, Falling):
+            return f"(!{n.input[x.name]} & {n.prev[x.name]})"
+        if isinstance(x, Not):
+            return f"!{go(x.arg)}"
+        if isinstance(x, And | Or):
+            op = " & " if isinstance(x, And) else " | "
+            return "(" + op.join(go(a) for a in x.args) + ")"
+        if isinstance(x, Cmp):
+            return f"({go(x.left)} {x.op} {go(x.right)})"
+        if isinstance(x, IntConst):
+            return str(x.value)
+        if isinstance(x, Add | Sub):
+            return f"({go(x.left)} {'+' if isinstance(x, Add) else '-'} {go(x.right)})"
+        raise TypeError(repr(x))
+
+    return go(e)
+
+
+def smv_ctl(f: s.Formula, g: Grafcet, n: ModelNames) -> str:
+    """Return a resolved (and relativised) CTL formula in NuSMV syntax."""
+
+    def go(x: s.Formula) -> str:
+        if isinstance(x, s.Bool):
+            return "TRUE" if x.value else "FALSE"
+        if isinstance(x, s.Pred):
+            return smv_expr(x.expr, g, n)
+        if isinstance(x, s.Flag):
+            return FLAGS[x.kind]
+        if isinstance(x, s.Not):
+            return f"!({go(x.arg)})"
+        if isinstance(x, s.And | s.Or | s.Implies | s.Iff):
+            op = {s.And: "&", s.Or: "|", s.Implies: "->", s.Iff: "<->"}[type(x)]
+            return f"({go(x.left)} {op} {go(x.right)})"
+        if isinstance(x, s.EU | s.AU):
+            return f"{type(x).__name__[0]} [ {go(x.left)} U {go(x.right)} ]"
+        if isinstance(x, s.EX | s.AX | s.EF | s.AF | s.EG | s.AG):
+            return f"{type(x).__name__} ({go(x.arg)})"
+        raise ExportError(f"cannot export the unresolved atom {s.to_text(x)!r}")
+
+    return go(f)
+
+
+def _any(names: list[str]) -> str:
+    return "(" + " | ".join(names) + ")" if names else "FALSE"
+
+
+def step_comment(target: Target, step: str) -> str:
+    """Return the comment of a step: its name and the mission command behind it."""
+    st = target.grafcet.step_by_name[step]
+    what = st.comment
+    if not what and target.trace is not None and step in target.trace.steps:
+        what = target.trace.step_label(step)
+    return comment(f"step {step}: {what}" if what else f"step {step}")
+
+
+def _model(
+    target: Target, an: Analysis, n: ModelNames, fair: list[tuple[str, str]], flavour: str
+) -> dict[str, object]:
+    """Return the template context of the model part (variables, DEFINEs, ASSIGN, fairness)."""
+    g = target.grafcet
+    ex = lambda e: smv_expr(e, g, n)  # noqa: E731
+    T = {t.name: n.trans[t.name] for t in g.transitions}
+    variables: list[tuple[str, str, str]] = []
+    defines: list[tuple[str, str, str]] = []
+    inits: list[tuple[str, str]] = []
+    nexts: list[tuple[str, str]] = []
+    changes = {c.step: c for c in step_changes(g)}
+
+    def vtype(name: str) -> str:
+        t = g.variable_by_name[name].type
+        return "boolean" if t == "bool" else f"{t.lo}..{t.hi}"  # type: ignore[union-attr]
+
+    def lit(value: object) -> str:
+        return ("TRUE" if value else "FALSE") if isinstance(value, bool) else str(value)
+
+    for st in g.steps:
+        variables.append((n.step[st.name], "boolean", step_comment(target, st.name)))
+        inits.append((n.step[st.name], lit(st.initial)))
+    for v in g.internals:
+        variables.append(
+            (n.internal[v.name], vtype(v.name), comment(f"internal {v.name} {v.comment}".strip()))
+        )
+        inits.append((n.internal[v.name], lit(v.init)))
+    for v in g.inputs:
+        variables.append(
+            (n.input[v.name], "boolean", comment(f"input {v.name}, latched for one event"))
+        )
+        inits.append((n.input[v.name], "FALSE"))
+    for e in an.edges:
+        variables.append((n.prev[e], "boolean", comment(f"{e} at the previous event (edges)")))
+        inits.append((n.prev[e], "FALSE"))
+    variables.append(("aux_init", "boolean", "the initial state (treated as stable, spec 2)"))
+    inits.append(("aux_init", "TRUE"))
+    if fair:
+        variables.append(("aux_ev", "boolean", "this state was entered by an external event"))
+        inits.append(("aux_ev", "FALSE"))
+    if an.errors:
+        variables.append(("aux_err", "0..3", "error sink: 0 none, 1 conflict, 2 range, 3 unstable"))
+        inits.append(("aux_err", "0"))
+        for st in g.steps:
+            variables.append(
+                (n.bstep[st.name], "boolean", comment(f"step {st.name} when the event started"))
+            )
+            inits.append((n.bstep[st.name], "FALSE"))
+        for v in g.internals:
+            variables.append(
+                (n.bvar[v.name], vtype(v.name), comment(f"{v.name} when the event started"))
+            )
+            inits.append((n.bvar[v.name], lit(v.init)))
+    if an.cyclic:
+        variables.append(
+            ("aux_cnt", f"0..{an.bound}", "micro-steps of this event (instability bound)")
+        )
+        inits.append(("aux_cnt", "0"))
+
+    for t in g.transitions:
+        rec = [] if t.receptivity == Const(True) else [ex(t.receptivity)]
+        guard = " & ".join([n.step[p] for p in t.pre] + rec)
+        defines.append(
+            (T[t.name], guard, comment(f"transition {t.name} firable {t.comment}".strip()))
+        )
+    defines.append(
+        ("aux_firing", _any([T[t.name] for t in g.transitions]), "some transition is firable")
+    )
+    if an.errors:
+        defines.append(("aux_error", "(aux_err != 0)", "an error sink"))
+        defines.append(("aux_conflict", "(aux_err = 1 | aux_err = 2)", "conflict or range error"))
+        defines.append(("aux_unstable", "(aux_err = 3)", "unstable GRAFCET"))
+    else:
+        note = "no error is possible in this GRAFCET (docs/exports.md)"
+        for d in ("aux_error", "aux_conflict", "aux_unstable"):
+            defines.append((d, "FALSE", note))
+    defines.append(
+        (
+            "aux_stable",
+            "(aux_init | aux_error | !aux_firing)",
+            "a state of the GRAFCET's Kripke structure",
+        )
+    )
+    defines.append(("aux_event", "(aux_stable & !aux_error)", "the next step is an external event"))
+    for o in g.outputs:
+        parts = [
+            n.step[st] if c == Const(True) else f"({n.step[st]} & {ex(c)})"
+            for st, c in output_definition(g, o.name)
+        ]
+        defines.append(
+            (n.output[o.name], " | ".join(parts) if parts else "FALSE", comment(f"output {o.name}"))
+        )
+
+    # stored actions: condition (on the values before the firing) and value
+    acts: list[tuple[str, str, str]] = []  # (variable, condition, value)
+    for a in g.stored_actions:
+        ch = changes[a.step]
+        if a.when == "activation":
+            cond = f"({_any([T[t] for t in ch.entering])} & !{n.step[a.step]})"
+        else:
+            cond = f"({_any([T[t] for t in ch.leaving])} & !{_any([T[t] for t in ch.entering])})"
+        acts.append((a.variable, cond, ex(a.value)))
+    if an.errors:
+        errs: list[str] = []
+        if an.conflict:
+            clash = [
+                f"({c1} & {c2} & ({v1}) != ({v2}))"
+                for i, (x1, c1, v1) in enumerate(acts)
+                for (x2, c2, v2) in acts[i + 1 :]
+                if x1 == x2 and v1 != v2
+            ]
+            defines.append(
+                ("aux_conflict_now", _any(clash), "two stored actions write different values")
+            )
+            errs.append("aux_conflict_now")
+        if an.range:
+            out = []
+            for x, c, val in acts:
+                vt = g.variable_by_name[x].type
+                if not isinstance(vt, str):
+                    out.append(f"({c} & (({val}) < {vt.lo} | ({val}) > {vt.hi}))")
+            defines.append(("aux_range_now", _any(out), "a stored action leaves its range"))
+            errs.append("aux_range_now")
+        if an.cyclic:
+            defines.append(
+                (
+                    "aux_unstable_now",
+                    f"(aux_cnt = {an.bound})",
+                    "the evolution revisited a situation",
+                )
+            )
+            errs.append("aux_unstable_now")
+        defines.append(("aux_errnow", _any(errs), "this micro-step ends in an error sink"))
+
+    def case(branches: list[tuple[str, str]]) -> str:
+        return "case " + " ".join(f"{c} : {v};" for c, v in branches) + " esac"
+
+    restore = an.errors
+    for st in g.steps:
+        ch = changes[st.name]
+        x = n.step[st.name]
+        stay = f"({x} & !{_any([T[t] for t in ch.leaving])})" if ch.leaving else x
+        fire = f"({stay} | {_any([T[t] for t in ch.entering])})" if ch.entering else stay
+        br = (
+            [("aux_stable", x)]
+            + ([("aux_errnow", n.bstep[st.name])] if restore else [])
+            + [("TRUE", fire)]
+        )
+        nexts.append((x, case(br)))
+    for v in g.internals:
+        x = n.internal[v.name]
+        br = [("aux_stable", x)] + ([("aux_errnow", n.bvar[v.name])] if restore else [])
+        br += [(c, val) for var, c, val in acts if var == v.name] + [("TRUE", x)]
+        nexts.append((x, case(br)))
+    for v in g.inputs:
+        x = n.input[v.name]
+        nexts.append((x, case([("aux_event", "{FALSE, TRUE}"), ("TRUE", x)])))
+    for e in an.edges:
+        nexts.append((n.prev[e], case([("aux_event", n.input[e]), ("TRUE", n.prev[e])])))
+    nexts.append(("aux_init", "FALSE"))
+    if fair:
+        nexts.append(("aux_ev", case([("aux_error", "aux_ev"), ("TRUE", "aux_event")])))
+    if an.errors:
+        kinds = [("aux_conflict_now", "1", an.conflict), ("aux_range_now", "2", an.range)]
+        kinds.append(("aux_unstable_now", "3", an.cyclic))
+        br = [("aux_error", "aux_err"), ("aux_stable", "0")]
+        br += [(k, v) for k, v, on in kinds if on] + [("TRUE", "0")]
+        nexts.append(("aux_err", case(br)))
+        for st in g.steps:
+            nexts.append(
+                (
+                    n.bstep[st.name],
+                    case([("aux_event", n.step[st.name]), ("TRUE", n.bstep[st.name])]),
+                )
+            )
+        for v in g.internals:
+            nexts.append(
+                (
+                    n.bvar[v.name],
+                    case([("aux_event", n.internal[v.name]), ("TRUE", n.bvar[v.name])]),
+                )
+            )
+    if an.cyclic:
+        nexts.append(
+            (
+                "aux_cnt",
+                case(
+                    [
+                        ("aux_stable", "0"),
+                        (f"aux_cnt < {an.bound}", "aux_cnt + 1"),
+                        ("TRUE", "aux_cnt"),
+                    ]
+                ),
+            )
+        )
+    keyword = "JUSTICE" if flavour == "nuxmv" else "FAIRNESS"
+    fairness = [(keyword, expr, why) for expr, why in fair]
+    return {
+        "variables": variables,
+        "defines": defines,
+        "inits": inits,
+        "nexts": nexts,
+        "fairness": fairness,
+    }
+
+
+def export_smv(
+    target: Target,
+    queries: Sequence[Query],
+    assumption: str,
+    flavour: str = "nusmv",
+    templates: Path | None = None,
+) -> Export:
+    """Return the SMV model of ``target`` with the ``queries`` as CTLSPEC/INVARSPEC."""
+    if flavour not in FLAVOURS:
+        raise ExportError(f"unknown SMV flavour {flavour!r}; known: {', '.join(FLAVOURS)}")
+    g = target.grafcet
+    an = analyse(g)
+    n = model_names(g, an, [q.id for q in queries], with_copies=an.errors)
+    for ident, what in (
+        ("aux_init", "initial state"),
+        ("aux_firing", "some transition firable"),
+        ("aux_stable", "stable state"),
+        ("aux_event", "external event next"),
+    ):
+        n.aux(ident, what)
+    for flag in ("error", "conflict", "unstable"):
+        n.namer.reserve(FLAGS[flag], Element("flag", flag))
+    if an.errors:
+        n.aux("aux_err", "error kind")
+        n.aux("aux_errnow", "error in this micro-step")
+        for ident, on in (
+            ("aux_conflict_now", an.conflict),
+            ("aux_range_now", an.range),
+            ("aux_unstable_now", an.cyclic),
+        ):
+            if on:
+                n.aux(ident, ident[4:].replace("_now", "") + " in this micro-step")
+    if an.cyclic:
+        n.aux("aux_cnt", "micro-step counter")
+    justice = justice_for(target, assumption)
+    fair: list[tuple[str, str]] = []
+    if justice:
+        n.aux("aux_ev", "state entered by an external event")
+        err = "aux_error | " if an.errors else ""
+        for j in justice:
+            why = f"commands-finish: step {j.step} is left or {j.input} is true, infinitely often (events)"
+            fair.append((f"{err}(aux_ev & (!{n.step[j.step]} | {n.input[j.input]}))", comment(why)))
+    props: list[ExportedProperty] = []
+    specs: list[tuple[str, str, str, str]] = []
+    for q in queries:
+        body = invariant_body(q.formula)
+        if body is not None:
+            kind, text = "INVARSPEC", smv_ctl(s.Implies(s.Flag("stable"), body), g, n)
+        else:
+            kind, text = "CTLSPEC", smv_ctl(relativise(q.formula), g, n)
+        name = n.prop[q.id]
+        specs.append((kind, name, text, comment(f"{q.id}: {q.text}")))
+        props.append(ExportedProperty(q.id, name, text, kind, ""))
+    context = _model(target, an, n, fair, flavour)
+    context.update(
+        name=comment(g.name),
+        flavour=flavour,
+        assumption=assumption if justice else "none",
+        specs=specs,
+        errors=an.errors,
+        bound=an.bound,
+    )
+    text = render("smv/model.smv.j2", context, templates)
+    return Export(text, {}, dict(n.namer.backmap), tuple(props))
