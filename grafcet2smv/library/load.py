@@ -77,7 +77,7 @@ def _validated(model: type[BaseModel], data: Any, locator: Locator, source: str)
         pos = locator(real)
         msg = err["msg"].removeprefix("Value error, ")
         if err["type"] == "extra_forbidden":
-            msg = f"unknown key {path[-1]!r}"
+            msg = "unknown key"
         raise InputError(
             f"{format_path(real)}: {msg}",
             source=source,

@@ -86,7 +86,9 @@ class HappensBefore:
         m = self.mission_of_node[x]
         k = self.k_of(x)
         cmds = self.commands[m]
-        return f"{self.vehicles[m]} ended" if k > len(cmds) else f"{cmds[k - 1]} starts"
+        if k == 1:
+            return f"{cmds[0]} starts"
+        return f"{cmds[k - 2]} finishes" + (f" ({self.vehicles[m]}'s mission ends)" if k > len(cmds) else "")
 
     def ancestors(self, targets: Iterable[int], stop: tuple[int, int] | None = None) -> dict[int, int]:
         """Return, per mission, the highest k with P(m, k) preceding-or-equal some target.

@@ -68,8 +68,8 @@ def check_structure(
         cats = {category(s) for s in reached}
         missing = [c for c in check.categories if c not in cats]
         if missing:
-            return False, f"no {' and no '.join(missing)} command in the mission", ()
-        return True, f"has {', '.join(check.categories)} commands", ()
+            return False, f"no {' and no '.join(missing)} command in the mission", (cmd_of[reached[0]],) if reached else ()
+        return True, f"has {', '.join(check.categories)} commands", (cmd_of[reached[0]],) if reached else ()
     assert command is not None
     start = tr.command_step[command]
     obj = pg.plan.commands[command].object

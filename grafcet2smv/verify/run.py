@@ -160,6 +160,7 @@ def verify_plan(
     results: dict[str, Result] = {}
     crosses: dict[str, Result] = {}
     engines: dict[str, str] = {}
+    focus: dict[str, tuple[str, ...]] = {}
     findings: list[Finding] = []
     pending: dict[str, list[tuple[Instance, Result | None]]] = {}
     for inst in instances:
@@ -168,13 +169,14 @@ def verify_plan(
             assert p.check is not None
             t1 = time.perf_counter()
             b = inst.binding
-            ok, why, _cmds = check_structure(
+            ok, why, cmds = check_structure(
                 p.check, pg, lib.vocabulary,
                 vehicle=b.vehicles[0] if p.select.scope == "mission" else None,
                 command=b.commands[0] if p.select.scope == "command" else None,
             )
             results[inst.id] = Result(inst.id, p.check.name, Status.HOLDS if ok else Status.VIOLATED, "structural", "none", time.perf_counter() - t1, message=why)
             engines[inst.id] = "structural"
+            focus[inst.id] = cmds or b.commands[:1]
             continue
         if p.kind == "static":
             res, found = _deadlock(inst.id, hb, pg)
@@ -217,7 +219,7 @@ def verify_plan(
         expl = tuple(explain_trace(pg, res.trace)) if res.trace is not None and res.status != Status.HOLDS else ()
         formula = inst.text if inst.text is not None else (p.check.name if p.check else p.analysis or "")
         outcomes.append(
-            Outcome(inst.id, p.id, inst.title, p.kind, p.severity, inst.binding.commands, inst.binding.vehicles,
+            Outcome(inst.id, p.id, inst.title, p.kind, p.severity, focus.get(inst.id, inst.binding.commands), inst.binding.vehicles,
                     formula, engines[inst.id], res, expl, crosses.get(inst.id))
         )
     used = {i.pattern.pattern.id for i in instances}

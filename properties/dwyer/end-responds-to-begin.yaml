@@ -28,6 +28,6 @@ examples:
     plan:
       vehicles: [{id: ugv, type: UGV}, {id: uav, type: UAV}]
       missions:
-        - {vehicle: ugv, commands: [{id: s, command: start}, {id: e, command: stop, conditions: [l]}]}
+        - {vehicle: ugv, commands: [{id: s, command: start}, {id: w, command: wait}, {id: e, command: stop, conditions: [l]}]}
         - {vehicle: uav, commands: [{id: t, command: takeOff}, {id: l, command: land, conditions: [e]}]}
     expect: violated

@@ -1,0 +1,81 @@
+"""``grafcet2smv verify``: check a plan against the property library and report each verdict."""
+
+from __future__ import annotations
+
+import sys
+from contextlib import AbstractContextManager, nullcontext
+from pathlib import Path
+from typing import Any
+
+import typer
+
+from .common import warn, write_output
+
+FORMAT_NAMES = ("text", "json", "sarif", "junit")
+
+
+def _progress() -> tuple[AbstractContextManager[Any], Any]:
+    """Return a rich progress bar on stderr when it is a terminal (else nothing) and its callback."""
+    if not sys.stderr.isatty():
+        return nullcontext(), None
+    from rich.console import Console
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+    bar = Progress(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.completed}/{task.total}"),
+                   TimeElapsedColumn(), console=Console(stderr=True), transient=True)
+    task = bar.add_task("model checking", total=None)
+
+    def update(done: int, total: int, label: str) -> None:
+        bar.update(task, completed=done, total=total, description=label)
+
+    return bar, update
+
+
+def verify(
+    plans: list[Path] = typer.Argument(..., metavar="PLAN...", help="Mission plans (JSON or timepoint listing)."),
+    prop: list[str] = typer.Option([], "--property", "-p", help="Pattern or instance id to check (repeatable; default: the library's default set)."),
+    library: Path = typer.Option(None, "--library", help="Property library folder (default: the shipped properties/)."),
+    backend: str = typer.Option("embedded", "--backend", help="Model checker for the ctl properties not decided statically."),
+    engine: str = typer.Option("auto", "--engine", help="auto (static where exact, model checking for the rest), static, mc or both."),
+    cross_check: bool = typer.Option(False, "--cross-check", help="Decide ctl properties with both engines and compare."),
+    assume: str = typer.Option(None, "--assume", help="Override the patterns' assumptions: commands-finish or none."),
+    fmt: str = typer.Option("text", "--format", "-f", help="Report format: text, json, sarif or junit."),
+    output: Path = typer.Option(None, "-o", "--output", help="Write the report here instead of stdout."),
+    jobs: int = typer.Option(1, "--jobs", "-j", min=1, help="Model-checking processes per plan."),
+    timeout: float = typer.Option(None, "--timeout", help="Seconds per model-checking call."),
+) -> None:
+    """Verify plans against the property library; exit 0 all hold, 1 violated, 2 bad input, 3 inconclusive."""
+    from ..check.base import ASSUMPTIONS
+    from ..errors import InputError
+    from ..report import FORMATS
+    from ..verify import VerifyOptions, exit_code, verify_plan
+    from ..verify.model import ENGINES
+
+    if fmt not in FORMATS:
+        raise InputError(f"--format must be one of {', '.join(FORMAT_NAMES)}, not {fmt!r}")
+    if engine not in ENGINES:
+        raise InputError(f"--engine must be one of {', '.join(ENGINES)}, not {engine!r}")
+    if assume is not None and assume not in ASSUMPTIONS:
+        raise InputError(f"--assume must be one of {', '.join(ASSUMPTIONS)}, not {assume!r}")
+    opts = VerifyOptions(
+        library=str(library) if library else None, properties=tuple(prop), backend=backend, engine=engine,
+        cross_check=cross_check, assume=assume, timeout=timeout, jobs=jobs,
+    )
+    from ..library.load import load_library
+
+    lib = load_library(library)
+    reports = []
+    bar, update = _progress()
+    with bar:
+        for plan in plans:
+            reports.append(verify_plan(plan, opts, progress=update, library=lib))
+    if fmt != "text":
+        for r in reports:
+            for w in r.warnings:
+                warn(w)
+    write_output(FORMATS[fmt](reports), output)
+    raise typer.Exit(exit_code(reports))
+
+
+def register(app: typer.Typer) -> None:
+    app.command("verify")(verify)

@@ -1,0 +1,126 @@
+"""Return the problems of a property library: schema, vocabulary, templates, formulas, examples — each at file:line.
+
+Each template is rendered for a synthetic binding whose ids need quoting
+(``x; y``), so a template that pastes an id without the ``q`` filter (or an
+atom filter) fails here, then parsed; then the pattern is instantiated on
+each of its example plans, which resolves every atom.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..ctl.parser import parse_ctl
+from ..errors import InputError
+from ..resources import asset_dir
+from .examples import load_example
+from .instantiate import environment, instantiate_pattern, render
+from .load import VOCABULARY_FILE, Library, LoadedPattern, Vocabulary, load_pattern, load_vocabulary, pattern_files
+
+AWKWARD = "x; y"  # an id that only survives when quoted
+
+
+@dataclass(frozen=True)
+class LintIssue:
+    """One problem, located."""
+
+    source: str
+    line: int | None
+    message: str
+
+    def __str__(self) -> str:
+        return f"{self.source}:{self.line}: {self.message}" if self.line else f"{self.source}: {self.message}"
+
+
+def _issue(exc: InputError, fallback: str) -> LintIssue:
+    return LintIssue(exc.source or fallback, exc.line, exc.message if not exc.path else f"{exc.path}: {exc.message}")
+
+
+def _synthetic(scope: str) -> dict[str, object]:
+    a, b = AWKWARD, AWKWARD + "2"
+    return {
+        "plan": {"vehicles": [a, b], "commands": [a, b], "conditions": [a]},
+        "mission": {"v": a, "commands": [a, b], "first": a, "last": b},
+        "command": {"c": a, "v": a},
+        "condition": {"c": a, "var": a + "Done", "waiters": [b], "v": a},
+        "pair": {"a": a, "b": b, "va": a, "vb": b},
+    }[scope]
+
+
+def lint_pattern(lp: LoadedPattern, library: Library) -> list[LintIssue]:
+    """Return the problems of one loaded pattern."""
+    p, src = lp.pattern, str(lp.path)
+    issues: list[LintIssue] = []
+    cats = set(library.vocabulary.categories)
+    used: list[tuple[str, str]] = [("select", c) for c in p.select.category]
+    for f in (p.select.first, p.select.second):
+        if f is not None:
+            used += [("select", c) for c in f.category]
+    if p.check is not None:
+        used += [("check", c) for c in (p.check.category, *p.check.categories) if c]
+    for where, c in used:
+        if c not in cats:
+            issues.append(
+                LintIssue(src, lp.line_of([where]), f"unknown category {c!r}; the vocabulary has {', '.join(sorted(cats))}")
+            )
+    env = environment(library.folder)
+    ctx = {**_synthetic(p.select.scope), "plan_name": "lint"}
+    try:
+        render(env, lp, "title", p.title, ctx)
+        if p.formula is not None:
+            text = render(env, lp, "formula", p.formula, ctx)
+            try:
+                parse_ctl(text)
+            except InputError as exc:
+                issues.append(LintIssue(src, lp.line_of(["formula"]), f"formula {text!r} does not parse: {exc.message}"))
+    except InputError as exc:
+        issues.append(_issue(exc, src))
+    if not p.examples:
+        issues.append(LintIssue(src, lp.line_of(["id"]), "no examples: add at least one example plan with its expected verdict"))
+    for i in range(len(p.examples)):
+        try:
+            ex = load_example(lp, i)
+            inst = instantiate_pattern(lp, library, ex.grafcet, env)
+            if not inst:
+                issues.append(LintIssue(src, lp.line_of(["examples", i]), f"example {p.examples[i].name!r}: the selector selects nothing in it"))
+            expect = p.examples[i].expect
+            if isinstance(expect, dict):
+                ids = {x.id for x in inst}
+                for k in expect:
+                    if k not in ids:
+                        issues.append(LintIssue(src, lp.line_of(["examples", i, "expect", k]), f"example {p.examples[i].name!r}: no instance {k!r} (instances: {', '.join(sorted(ids))})"))
+        except InputError as exc:
+            issues.append(_issue(exc, src))
+    return issues
+
+
+def lint_library(folder: Path | None = None) -> tuple[int, list[LintIssue]]:
+    """Return (number of pattern files, problems) of the library in ``folder``."""
+    folder = folder or asset_dir("properties")
+    issues: list[LintIssue] = []
+    vocab_path = folder / VOCABULARY_FILE
+    if not vocab_path.is_file():
+        vocab_path = asset_dir("properties") / VOCABULARY_FILE
+    try:
+        vocab = load_vocabulary(vocab_path)
+    except InputError as exc:
+        return 0, [_issue(exc, str(vocab_path))]
+    loaded: list[LoadedPattern] = []
+    files = pattern_files(folder)
+    seen: dict[str, str] = {}
+    for f in files:
+        try:
+            lp = load_pattern(f)
+        except InputError as exc:
+            issues.append(_issue(exc, str(f)))
+            continue
+        if lp.pattern.id in seen:
+            issues.append(LintIssue(str(f), lp.line_of(["id"]), f"pattern id {lp.pattern.id!r} is already used by {seen[lp.pattern.id]}"))
+            continue
+        seen[lp.pattern.id] = str(f)
+        loaded.append(lp)
+    library = Library(folder, Vocabulary(vocab.categories), tuple(loaded))
+    for lp in loaded:
+        issues.extend(lint_pattern(lp, library))
+    return len(files), issues
