@@ -7,6 +7,8 @@ it walks the text to the wanted value and skips siblings with the C decoder.
 from __future__ import annotations
 
 import json
+import math
+import re
 from collections.abc import Sequence
 from json.decoder import scanstring
 
@@ -88,3 +90,69 @@ def format_path(path: Sequence[str | int]) -> str:
         else:
             out += ("." if out else "") + str(key)
     return out
+
+
+_NUMBER = re.compile(r"-?(?:0|[1-9][0-9]*)(\.[0-9]+)?([eE][-+]?[0-9]+)?")
+_CONSTANTS = ("-Infinity", "Infinity", "NaN")
+_MAX_INT_DIGITS = 4300  # Python's default int/str conversion limit
+
+
+def find_problem(text: str) -> tuple[tuple[str | int, ...], int, str] | None:
+    """Return (path, offset, message) of the first duplicate key or non-finite number, if any.
+
+    Run on the error path only, after ``json.loads`` refused such a value without
+    saying where: it walks the (otherwise well-formed) text in document order.
+    """
+    try:
+        return _walk(text, _skip_ws(text, 0), ())[1]
+    except (ValueError, IndexError, RecursionError):
+        return None
+
+
+def _walk(
+    text: str, i: int, path: tuple[str | int, ...]
+) -> tuple[int, tuple[tuple[str | int, ...], int, str] | None]:
+    ch = text[i]
+    if ch == "{":
+        i = _skip_ws(text, i + 1)
+        seen: set[str] = set()
+        while text[i] == '"':
+            start = i
+            key, i = scanstring(text, i + 1)
+            if key in seen:
+                return i, ((*path, key), start, f"duplicate key {key!r}")
+            seen.add(key)
+            i = _skip_ws(text, _skip_ws(text, i) + 1)  # the ':'
+            i, problem = _walk(text, i, (*path, key))
+            if problem:
+                return i, problem
+            i = _skip_ws(text, i)
+            if text[i] == ",":
+                i = _skip_ws(text, i + 1)
+        return i + 1, None
+    if ch == "[":
+        i = _skip_ws(text, i + 1)
+        k = 0
+        while text[i] != "]":
+            i, problem = _walk(text, i, (*path, k))
+            if problem:
+                return i, problem
+            i = _skip_ws(text, i)
+            if text[i] == ",":
+                i = _skip_ws(text, i + 1)
+            k += 1
+        return i + 1, None
+    for name in _CONSTANTS:
+        if text.startswith(name, i):
+            return i + len(name), (path, i, f"non-finite number {name} is not allowed")
+    m = _NUMBER.match(text, i)
+    if m:
+        literal = m.group(0)
+        if m.group(1) or m.group(2):
+            if not math.isfinite(float(literal)):
+                return m.end(), (path, i, f"number {literal} is out of range (not finite)")
+        elif len(literal.lstrip("-")) > _MAX_INT_DIGITS:
+            return m.end(), (path, i, f"integer of {len(literal)} digits is too long")
+        return m.end(), None
+    _, end = _decoder.raw_decode(text, i)
+    return end, None

@@ -4,14 +4,16 @@ from __future__ import annotations
 
 import difflib
 import json
-from collections.abc import Callable, Sequence
+import math
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 from pydantic import ValidationError
 
 from ..errors import PlanError, PlanSyntaxError
-from .jsonpos import format_path, locate
+from .jsonpos import find_problem, format_path, line_col, locate
 from .model import Plan
 
 MAX_PLAN_BYTES = 8 * 1024 * 1024
@@ -65,44 +67,111 @@ def _reject_constant(name: str) -> float:
     raise ValueError(f"non-finite number {name} is not allowed")
 
 
+def _finite_float(literal: str) -> float:
+    value = float(literal)
+    if not math.isfinite(value):
+        raise ValueError(f"number {literal} is out of range (not finite)")
+    return value
+
+
+def _no_duplicates(pairs: list[tuple[str, object]]) -> dict[str, object]:
+    obj = dict(pairs)
+    if len(obj) != len(pairs):
+        seen: set[str] = set()
+        for key, _ in pairs:
+            if key in seen:
+                raise ValueError(f"duplicate key {key!r}")
+            seen.add(key)
+    return obj
+
+
 def parse_json_text(text: str, source: str | None = None) -> object:
-    """Return the JSON value of ``text``, refusing NaN/Infinity, with a located error."""
+    """Return the JSON value of ``text``, refusing NaN/Infinity, 1e999 and duplicate keys."""
     try:
-        return json.loads(text, parse_constant=_reject_constant)
+        return json.loads(
+            text,
+            parse_constant=_reject_constant,
+            parse_float=_finite_float,
+            object_pairs_hook=_no_duplicates,
+        )
     except json.JSONDecodeError as exc:
         raise PlanSyntaxError(
             f"malformed JSON: {exc.msg}", source=source, line=exc.lineno, column=exc.colno
         ) from None
-    except ValueError as exc:  # the parse_constant hook
-        raise PlanSyntaxError(str(exc), source=source) from None
+    except (ValueError, RecursionError) as exc:  # a hook above, or Python's limits
+        found = find_problem(text)
+        if found is None:
+            raise PlanSyntaxError(f"malformed JSON: {exc}", source=source) from None
+        path, offset, message = found
+        line, column = line_col(text, offset)
+        raise PlanSyntaxError(
+            message, source=source, path=format_path(path) or None, line=line, column=column
+        ) from None
+
+
+_UNION_TAGS = {"bool", "int", "float", "str"}
+_NOUNS = {"missions": "mission", "commands": "command", "vehicles": "vehicle", "polygon": "point"}
+
+
+def _clean_loc(loc: Sequence[object]) -> tuple[str | int, ...]:
+    """Return a pydantic error location without the union-member tags pydantic adds to params."""
+    clean: list[str | int] = []
+    for k in loc:
+        if not isinstance(k, str | int):
+            continue
+        if k in _UNION_TAGS and len(clean) >= 2 and clean[-2] == "params":
+            break
+        clean.append(k)
+    return tuple(clean)
+
+
+def _message(
+    err: Mapping[str, Any], clean: tuple[str | int, ...]
+) -> tuple[str, tuple[str | int, ...]]:
+    """Return the user message of one pydantic error, and its path."""
+    kind, msg = err["type"], err["msg"]
+    ctx = err.get("ctx") or {}
+    if kind == "non_finite":
+        return f"must be a finite number, not {ctx['value']}", (*clean, ctx["key"])
+    if kind == "extra_forbidden":
+        return f"unknown field {clean[-1]!r}", clean
+    if kind == "missing":
+        return f"missing field {clean[-1]!r}", clean
+    if len(clean) < len([k for k in err["loc"] if isinstance(k, str | int)]):
+        return "must be a number, a string or a boolean", clean  # a union member of a param
+    if kind == "too_short" and clean:
+        n = ctx.get("min_length", 1)
+        noun = _NOUNS.get(str(clean[-1]), "item")
+        return f"needs at least {n} {noun}{'s' if n != 1 else ''}", clean
+    if kind == "string_too_short":
+        return "must not be empty", clean
+    if kind == "string_unicode":
+        return "must be valid Unicode text (it has a lone surrogate such as \\ud800)", clean
+    if msg.startswith("Value error, "):
+        msg = msg[len("Value error, ") :]
+    if msg.startswith("Input should be "):
+        msg = "must be " + msg[len("Input should be ") :]
+    return msg, clean
 
 
 def _from_validation(exc: ValidationError, locator: Locator, source: str | None) -> PlanError:
     errors = exc.errors(include_url=False)
-    first = errors[0]
-    loc = tuple(k for k in first["loc"] if isinstance(k, str | int))
-    # pydantic adds union-member tags (e.g. 'bool', 'int') to the path of a param: drop them
-    clean: list[str | int] = []
-    for k in loc:
-        if k in {"bool", "int", "float", "str"} and clean and clean[-2:-1] == ["params"]:
-            break
-        clean.append(k)
-    msg = first["msg"]
-    if msg.startswith("Value error, "):
-        msg = msg[len("Value error, ") :]
-    if first["type"] == "extra_forbidden":
-        msg = f"unknown field {clean[-1]!r}"
-    elif first["type"] == "missing":
-        msg = f"missing field {clean[-1]!r}"
-    elif first["type"].startswith("union") or "bool" in str(first["loc"]):
-        msg = "must be a number, a string or a boolean"
-    if len(errors) > 1:
-        msg += f" (and {len(errors) - 1} more error{'s' if len(errors) > 2 else ''})"
-    pos = locator(clean)
+    locs = [_clean_loc(e["loc"]) for e in errors]
+    msg, path = _message(errors[0], locs[0])
+    # count the other problems, not the union members of one value nor the failure they
+    # cause in an enclosing collection
+    others = {
+        loc
+        for loc in locs[1:]
+        if loc != locs[0] and not any(o[: len(loc)] == loc and o != loc for o in locs)
+    }
+    if others:
+        msg += f" (and {len(others)} more error{'s' if len(others) > 1 else ''})"
+    pos = locator(path)
     return PlanError(
         msg,
         source=source,
-        path=format_path(clean) or None,
+        path=format_path(path) or None,
         line=pos[0] if pos else None,
         column=pos[1] if pos else None,
     )

@@ -11,8 +11,17 @@ import math
 from functools import cached_property
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, StrictBool, StrictFloat, StrictInt, StrictStr
-from pydantic import field_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    StrictBool,
+    StrictFloat,
+    StrictInt,
+    StrictStr,
+    field_validator,
+)
+from pydantic_core import PydanticCustomError
 
 PLAN_FORMAT = "grafcet2smv/plan@1"
 
@@ -44,7 +53,11 @@ class Command(_Frozen):
     def _finite(cls, params: dict[str, ParamValue]) -> dict[str, ParamValue]:
         for key, value in params.items():
             if isinstance(value, float) and not math.isfinite(value):
-                raise ValueError(f"parameter {key!r} must be a finite number, not {value}")
+                raise PydanticCustomError(
+                    "non_finite",
+                    "parameter {key} must be a finite number, not {value}",
+                    {"key": key, "value": str(value)},
+                )
         return params
 
     def number(self, key: str) -> float | None:

@@ -20,6 +20,7 @@ JSON -> listing -> JSON gives back the same plan.
 from __future__ import annotations
 
 import json
+import math
 import re
 from typing import Any
 
@@ -104,8 +105,31 @@ def _parse(text: str, start: str, lineno: int, source: str | None) -> Any:
         ) from None
 
 
-def _number(tok: Token, what: str, lineno: int, source: str | None) -> float:
+NON_FINITE = frozenset({"nan", "inf", "+inf", "-inf", "infinity", "+infinity", "-infinity"})
+
+
+def _checked(tok: Token, lineno: int, source: str | None) -> Any:
+    """Return the value of ``tok``, refusing non-finite numbers (bare NaN, inf, 1e999)."""
+    if tok.type == "BARE" and str(tok).lower() in NON_FINITE:
+        raise PlanSyntaxError(
+            f"non-finite number {str(tok)!r} is not allowed (quote it to mean a string)",
+            source=source,
+            line=lineno,
+            column=tok.column,
+        )
     val = _value(tok)
+    if isinstance(val, float) and not math.isfinite(val):
+        raise PlanSyntaxError(
+            f"number {str(tok)} is out of range (not finite)",
+            source=source,
+            line=lineno,
+            column=tok.column,
+        )
+    return val
+
+
+def _number(tok: Token, what: str, lineno: int, source: str | None) -> float:
+    val = _checked(tok, lineno, source)
     if isinstance(val, bool) or not isinstance(val, int | float):
         raise PlanSyntaxError(
             f"{what} must be a number, not {str(tok)!r}", source=source, line=lineno, column=tok.column
@@ -199,7 +223,7 @@ def parse_listing(
                     raise PlanSyntaxError(
                         f"parameter {key!r} given twice", source=source, line=lineno, column=key_tok.column
                     )
-                pars[key] = _value(val_tok)
+                pars[key] = _checked(val_tok, lineno, source)
                 pos[("params", key)] = (lineno, key_tok.column)
         command["id"] = cid if cid is not None else f"{vehicle}_{tp}_{cmd_name}"
         command = {"id": command["id"], "command": cmd_name}
@@ -258,7 +282,12 @@ def _fmt(value: Any) -> str:
     if isinstance(value, int | float):
         return json.dumps(value)
     text = str(value)
-    if _BARE_OK.match(text) and not _NUMBER.match(text) and text not in ("true", "false"):
+    if (
+        _BARE_OK.match(text)
+        and not _NUMBER.match(text)
+        and text not in ("true", "false")
+        and text.lower() not in NON_FINITE
+    ):
         return text
     return json.dumps(text, ensure_ascii=False)
 
