@@ -30,6 +30,7 @@ from ..errors import ExportError
 from .base import COMMANDS_FINISH, Availability, Capability, Query, Target, justice_for
 from .external import (
     DEFAULT_TIMEOUT,
+    ERROR_CODE,
     ElementLike,
     PropertyLike,
     by_query,
@@ -114,7 +115,7 @@ _REACH_VERDICT = re.compile(
 _STATE_LINE = re.compile(r"^\[(.*)\]\s*$")
 _ASSIGN = re.compile(r"([^\s=]+)=(-?\d+)")
 _MEMOUT = re.compile(r"out of memory|std::bad_alloc|unable to allocate", re.I)
-_VERSION = re.compile(r"specific options for (?:package )?(.+?)\s*$", re.M)
+_VERSION = re.compile(r"specific options for\s+(?:package\s+)?(.+?)\s*$", re.M)
 
 
 def parse_count(text: str) -> int | None:
@@ -318,27 +319,46 @@ def interpret_ctl(rr: RunResult, props: Sequence[PropertyLike]) -> dict[str, Par
     return verdicts
 
 
+EVENT_TRANSITION = "aux_event"  # export.gal: the GAL transition that starts one external event
+
+
+def witness_events(w: Witness, backmap: Mapping[str, ElementLike]) -> int:
+    """Return how many external events the witness path takes.
+
+    In the GAL export one event is ``aux_event`` (latch an input vector)
+    followed by the ``aux_fire`` micro-steps of its transient evolution; in
+    a GAL without it (hand-written), every transition is a step of the model.
+    """
+    if EVENT_TRANSITION in backmap:
+        return sum(1 for t in w.transitions if t == EVENT_TRANSITION)
+    return len(w.transitions)
+
+
 def witness_trace(w: Witness, backmap: Mapping[str, ElementLike], kind: str) -> Trace | None:
-    """Return an its-reach witness as a trace, when its states follow each other.
+    """Return an its-reach witness as a trace, when its two printed states follow each other.
 
     its-reach prints only the first and the last state of the shortest path
-    (identifiers at zero omitted); the intermediate states are not printed, so
-    a trace is built only for paths of at most one GAL transition.
+    (identifiers at zero omitted), not the states in between nor the inputs
+    an event latched; so a trace is built only for a path of at most one
+    event, and its states carry no inputs.
     """
-    if len(w.transitions) > 1:
+    events = witness_events(w, backmap)
+    if events > 1:
         return None
+    kinds = ("step", "internal", "flag")
 
     def full(vals: Mapping[str, int]) -> dict[str, bool | int | str]:
-        return {
-            i: vals.get(i, 0)
-            for i, el in backmap.items()
-            if el.kind in ("step", "internal", "flag")
+        out: dict[str, bool | int | str] = {
+            i: vals.get(i, 0) for i, el in backmap.items() if el.kind in kinds
         }
+        if ERROR_CODE in backmap:
+            out[ERROR_CODE] = vals.get(ERROR_CODE, 0)
+        return out
 
-    first = trace_state(full(w.initial), {}, backmap)
-    if not w.transitions:
+    first = trace_state(full(w.initial), {}, backmap, event=False)
+    if events == 0:
         return Trace(kind, (first,))
-    return Trace(kind, (first, trace_state(full(w.final), {}, backmap)))
+    return Trace(kind, (first, trace_state(full(w.final), {}, backmap, event=False)))
 
 
 def interpret_reach(
@@ -376,10 +396,13 @@ def interpret_reach(
             kind = "witness" if v.kind == "reachable" else "counterexample"
             trace = witness_trace(v.witness, backmap, kind)
             if trace is None:
+                n = witness_events(v.witness, backmap)
                 notes.append(
-                    f"{REACH} printed only the end states of a"
-                    f" {len(v.witness.transitions)}-step path: {', '.join(v.witness.transitions)}"
+                    f"{REACH} printed only the first and last states of its {n}-event witness;"
+                    " no trace (check with nusmv or embedded for one)"
                 )
+            elif len(trace.states) > 1:
+                notes.append(f"{REACH} does not print the inputs of the witness's event")
             if v.witness.imprecise:
                 notes.append(f"{REACH} reports an imprecise witness")
         verdicts[p.name] = PartVerdict(status, "; ".join(notes), trace)

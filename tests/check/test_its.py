@@ -5,6 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
+import pytest
+
 from grafcet2smv.check.base import Query
 from grafcet2smv.check.its import (
     PartVerdict,
@@ -223,7 +225,7 @@ def test_interpret_reach_with_traces() -> None:
         "c": 1
     }
     two = parts["A2c"]
-    assert two.status is Status.HOLDS and two.trace is None and "tA01, tA12" in two.message
+    assert two.status is Status.HOLDS and two.trace is None and "2-event witness" in two.message
     assert parts["never_both2"].status is Status.HOLDS
     assert parts["absent"].status is Status.TOOL_ERROR
 
@@ -319,3 +321,127 @@ def test_find_binaries(tmp_path: Path) -> None:
     assert find_binaries(None, {"GRAFCET2SMV_ITS": str(bin_dir)}) == want
     assert find_binaries(None, {"PATH": str(bin_dir)}) == want
     assert find_binaries(None, {"PATH": str(tmp_path)}) == {"its-reach": None, "its-ctl": None}
+
+
+# ---------------------------------------------------------------- end to end, with a fake ITS
+
+DATA = Path(__file__).resolve().parents[1] / "data" / "backends"
+
+
+def fake_its(tmp_path: Path) -> Path:
+    """Return a folder holding fake its-reach and its-ctl (tests/data/backends/fake_its.py)."""
+    import sys
+
+    folder = tmp_path / "its" / "bin"
+    folder.mkdir(parents=True)
+    for tool in ("its-reach", "its-ctl"):
+        exe = folder / tool
+        exe.write_text(f'#!/bin/sh\nexec "{sys.executable}" "{DATA / "fake_its.py"}" {tool} "$@"\n')
+        exe.chmod(0o755)
+    return folder
+
+
+def handover():
+    from grafcet2smv.check.base import Target
+    from grafcet2smv.ctl.resolve import resolve
+    from grafcet2smv.plan.load import load_plan
+    from grafcet2smv.transform.plan_to_grafcet import plan_to_grafcet
+
+    root = Path(__file__).resolve().parents[2]
+    pg = plan_to_grafcet(load_plan(root / "examples/package_handover.json").plan)
+    texts = {
+        "mutex": "AG !(active(ugv_drop) & active(uav_grab))",
+        "reach": "EF ended(ugv)",
+        "live": "AG AF ended(uav)",
+        "start": "AG !active(ugv_start)",
+        "ctl": "AG (active(ugv_drop) -> EF done(uav_drop))",
+    }
+    qs = [Query(k, resolve(parse_ctl(t), pg.grafcet, pg.trace), t) for k, t in texts.items()]
+    return Target.of_plan(pg), qs
+
+
+def test_fake_its_end_to_end(tmp_path: Path, monkeypatch) -> None:
+    from grafcet2smv.check.explain import replay_problems
+    from grafcet2smv.check.its import ITSChecker
+
+    folder = fake_its(tmp_path)
+    target, qs = handover()
+    monkeypatch.setenv("FAKE_ITS_FALSE", "q_start")
+    monkeypatch.setenv("FAKE_ITS_WITNESS", str(DATA / "handover_start.witness"))
+    rs = ITSChecker(path=str(folder.parent)).check(
+        target, qs, assumption="commands-finish", timeout=30
+    )
+    assert [r.status for r in rs] == [
+        Status.HOLDS,
+        Status.HOLDS,
+        Status.UNSUPPORTED,
+        Status.VIOLATED,
+        Status.HOLDS,
+    ]
+    assert "fairness" in rs[2].message
+    assert rs[0].extra["gal_states"] == 42 and rs[0].states is None
+    t = rs[3].trace
+    assert t is not None and t.kind == "counterexample"
+    assert [st.active for st in t.states] == [frozenset({"10", "20"}), frozenset({"11", "20"})]
+    assert dict(t.states[1].values) == {"ugv_dropDone": 0}
+    assert replay_problems(t, target.grafcet) == []
+    assert "no trace" in rs[4].message  # its-ctl verdicts come without traces
+
+
+def test_fake_its_without_fairness_checks_liveness(tmp_path: Path) -> None:
+    from grafcet2smv.check.its import ITSChecker
+
+    folder = fake_its(tmp_path)
+    target, qs = handover()
+    rs = ITSChecker(path=str(folder)).check(target, qs[2:3], assumption="none", timeout=30)
+    assert [r.status for r in rs] == [Status.HOLDS]
+
+
+@pytest.mark.parametrize(
+    ("mode", "status"),
+    [("garbage", Status.TOOL_ERROR), ("parse", Status.TOOL_ERROR), ("oom", Status.MEMOUT)],
+)
+def test_fake_its_failures_are_never_holds(
+    tmp_path: Path, monkeypatch, mode: str, status: Status
+) -> None:
+    from grafcet2smv.check.its import ITSChecker
+
+    folder = fake_its(tmp_path)
+    target, qs = handover()
+    monkeypatch.setenv("FAKE_ITS_MODE", mode)
+    rs = ITSChecker(path=str(folder)).check(target, qs, assumption="commands-finish", timeout=30)
+    assert [r.status for r in rs] == [status, status, Status.UNSUPPORTED, status, status]
+
+
+def test_fake_its_hang_is_timeout(tmp_path: Path, monkeypatch) -> None:
+    import time
+
+    from grafcet2smv.check.its import ITSChecker
+
+    folder = fake_its(tmp_path)
+    target, qs = handover()
+    monkeypatch.setenv("FAKE_ITS_MODE", "hang")
+    t0 = time.monotonic()
+    rs = ITSChecker(path=str(folder)).check(target, qs, assumption="none", timeout=1.0)
+    assert time.monotonic() - t0 < 20
+    assert {r.status for r in rs} == {Status.TIMEOUT}
+
+
+def test_its_availability(tmp_path: Path, monkeypatch) -> None:
+    from grafcet2smv.check.base import get_checker
+    from grafcet2smv.check.its import ITSChecker
+
+    folder = fake_its(tmp_path)
+    av = ITSChecker(path=str(folder / "its-reach")).available()
+    assert av.found and av.version == "libits 1.0-fake"
+    assert str(folder / "its-ctl") in av.path
+    monkeypatch.setenv("GRAFCET2SMV_ITS", str(folder))
+    assert get_checker("its").available().found
+    monkeypatch.delenv("GRAFCET2SMV_ITS")
+    monkeypatch.setenv("PATH", str(tmp_path))
+    gone = get_checker("its")
+    assert not gone.available().found
+    target, qs = handover()
+    rs = gone.check(target, qs, assumption="none", timeout=5)
+    assert {r.status for r in rs} == {Status.TOOL_ERROR}
+    assert "not found" in rs[0].message

@@ -362,7 +362,7 @@ DATA = Path(__file__).resolve().parents[1] / "data" / "backends"
 
 
 def fake_binary(tmp_path: Path, name: str = "NuSMV", script: str = "fake_nusmv.py") -> Path:
-    """Return an executable ``name`` in ``tmp_path`` that runs a fake tool of tests/data/backends."""
+    """Return an executable ``name`` in ``tmp_path`` running a fake tool of tests/data/backends."""
     import sys
 
     exe = tmp_path / name

@@ -45,8 +45,10 @@ def main() -> int:
         time.sleep(120)
         return 0
     if mode == "syntax":
-        sys.stderr.write(f'\nfile {model.name}: line 4: at token "CTLSPEC": syntax error\n\n\n'
-                         f"file {model.name}: line 4: Parser error\n\nNuSMV terminated by a signal\n")
+        sys.stderr.write(
+            f'\nfile {model.name}: line 4: at token "CTLSPEC": syntax error\n\n\n'
+            f"file {model.name}: line 4: Parser error\n\nNuSMV terminated by a signal\n"
+        )
         return 1
     if mode == "oom":
         sys.stderr.write("Out of memory allocating 4194304 bytes\n")
