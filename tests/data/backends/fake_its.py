@@ -17,7 +17,10 @@ import sys
 import time
 from pathlib import Path
 
-STATS = "Model ,|S| ,Time ,Mem(kb) ,fin. SDD ,fin. DDD ,peak SDD ,peak DDD ,SDD Hom ,SDD cache peak ,DDD Hom ,DDD cachepeak ,SHom cache"
+STATS = (
+    "Model ,|S| ,Time ,Mem(kb) ,fin. SDD ,fin. DDD ,peak SDD ,peak DDD ,SDD Hom ,"
+    "SDD cache peak ,DDD Hom ,DDD cachepeak ,SHom cache"
+)
 STARS = "\n *************************************** \n"
 
 
@@ -60,7 +63,7 @@ def main() -> int:
         print(STATS)
         print(f"reachable,{states},0.002,3524,2,14,5,50,6,0,37,30,0\n\n")
         print("Converting to forward existential form...Done !")
-        for i, (name, f) in enumerate(zip(names, formulas)):
+        for i, (name, f) in enumerate(zip(names, formulas, strict=True)):
             printed = f.replace(" && ", " * ").replace(" || ", " + ")
             verdict = "FALSE" if name in false else "TRUE"
             print(f"original formula: {printed}")

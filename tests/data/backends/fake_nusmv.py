@@ -18,18 +18,22 @@ import sys
 import time
 from pathlib import Path
 
-BANNER = """*** This is {tool} 2.5.4 (compiled on Sun Dec 13 08:04:56 UTC 2026)
-*** Enabled addons are: compass 
-*** For more information on NuSMV see <http://nusmv.fbk.eu>
-*** or email to <nusmv-users@list.fbk.eu>.
-*** Please report bugs to <nusmv-users@fbk.eu>
-
-*** Copyright (c) 2010, Fondazione Bruno Kessler
-
-*** This version of NuSMV is linked to the CUDD library version 2.4.1
-*** Copyright (c) 1995-2004, Regents of the University of Colorado
-
-"""
+BANNER = "\n".join(
+    [
+        "*** This is {tool} 2.5.4 (compiled on Sun Dec 13 08:04:56 UTC 2026)",
+        "*** Enabled addons are: compass ",
+        "*** For more information on NuSMV see <http://nusmv.fbk.eu>",
+        "*** or email to <nusmv-users@list.fbk.eu>.",
+        "*** Please report bugs to <nusmv-users@fbk.eu>",
+        "",
+        "*** Copyright (c) 2010, Fondazione Bruno Kessler",
+        "",
+        "*** This version of NuSMV is linked to the CUDD library version 2.4.1",
+        "*** Copyright (c) 1995-2004, Regents of the University of Colorado",
+        "",
+        "",
+    ]
+)
 
 
 def main() -> int:
