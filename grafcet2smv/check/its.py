@@ -20,13 +20,15 @@ explanations are prose, so its verdicts come without a trace.
 
 from __future__ import annotations
 
+import itertools
 import re
 import tempfile
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from ..errors import ExportError
+from ..grafcet.model import Grafcet
 from .base import COMMANDS_FINISH, Availability, Capability, Query, Target, justice_for
 from .external import (
     DEFAULT_TIMEOUT,
@@ -41,7 +43,7 @@ from .external import (
     uniform,
 )
 from .runner import RunResult, locate, run
-from .verdict import Result, Status, Trace
+from .verdict import Result, Status, Trace, TraceState
 
 ENV_VAR = "GRAFCET2SMV_ITS"
 REACH, CTL = "its-reach", "its-ctl"
@@ -334,13 +336,17 @@ def witness_events(w: Witness, backmap: Mapping[str, ElementLike]) -> int:
     return len(w.transitions)
 
 
-def witness_trace(w: Witness, backmap: Mapping[str, ElementLike], kind: str) -> Trace | None:
+def witness_trace(
+    w: Witness, backmap: Mapping[str, ElementLike], kind: str, grafcet: Grafcet | None = None
+) -> Trace | None:
     """Return an its-reach witness as a trace, when its two printed states follow each other.
 
     its-reach prints only the first and the last state of the shortest path
     (identifiers at zero omitted), not the states in between nor the inputs
     an event latched; so a trace is built only for a path of at most one
-    event, and its states carry no inputs.
+    event. With the GRAFCET at hand, Boolean values become bools and the
+    event's inputs are recovered with the reference semantics (None if no
+    input vector reproduces the final state).
     """
     events = witness_events(w, backmap)
     if events > 1:
@@ -355,14 +361,62 @@ def witness_trace(w: Witness, backmap: Mapping[str, ElementLike], kind: str) -> 
             out[ERROR_CODE] = vals.get(ERROR_CODE, 0)
         return out
 
-    first = trace_state(full(w.initial), {}, backmap, event=False)
+    first = _typed(trace_state(full(w.initial), {}, backmap, event=False), grafcet)
     if events == 0:
         return Trace(kind, (first,))
-    return Trace(kind, (first, trace_state(full(w.final), {}, backmap, event=False)))
+    last = _typed(trace_state(full(w.final), {}, backmap, event=False), grafcet)
+    if grafcet is None:
+        return Trace(kind, (first, last))
+    inputs = infer_event(grafcet, first, last)
+    if inputs is None:
+        return None
+    return Trace(kind, (first, replace(last, inputs=inputs)))
+
+
+def _typed(st: TraceState, g: Grafcet | None) -> TraceState:
+    """Return ``st`` with the 0/1 values of Boolean variables as bools."""
+    if g is None:
+        return st
+    values = tuple(
+        (n, bool(v) if n in g.variable_by_name and g.variable_by_name[n].is_bool else v)
+        for n, v in st.values
+    )
+    return replace(st, values=values)
+
+
+def infer_event(
+    g: Grafcet, before: TraceState, after: TraceState, cap: int = 4096
+) -> tuple[tuple[str, bool | int], ...] | None:
+    """Return an input vector whose event leads from ``before`` to ``after``, fewest true first.
+
+    GRAFCETs with edges are not searched (the previous inputs are not printed
+    either); at most ``cap`` vectors are tried.
+    """
+    from ..grafcet.semantics import Situation, event, uses_edges
+
+    if uses_edges(g):
+        return None
+    names = [v.name for v in g.inputs]
+    sit = Situation(before.active, before.values)
+    want = (after.error, after.active, dict(after.values))
+    tries = 0
+    for k in range(len(names) + 1):
+        for chosen in itertools.combinations(names, k):
+            tries += 1
+            if tries > cap:
+                return None
+            vector = {n: n in chosen for n in names}
+            out = event(g, sit, vector)
+            if (out.error, out.situation.active, dict(out.situation.values)) == want:
+                return tuple(sorted(vector.items()))
+    return None
 
 
 def interpret_reach(
-    rr: RunResult, props: Sequence[PropertyLike], backmap: Mapping[str, ElementLike]
+    rr: RunResult,
+    props: Sequence[PropertyLike],
+    backmap: Mapping[str, ElementLike],
+    grafcet: Grafcet | None = None,
 ) -> dict[str, PartVerdict]:
     """Return the verdict of each .prop property (by name) from an its-reach run."""
     failed = _run_failure(rr, REACH)
@@ -394,15 +448,13 @@ def interpret_reach(
         notes = [v.witness_note] if v.witness_note else []
         if v.witness is not None:
             kind = "witness" if v.kind == "reachable" else "counterexample"
-            trace = witness_trace(v.witness, backmap, kind)
+            trace = witness_trace(v.witness, backmap, kind, grafcet)
             if trace is None:
                 n = witness_events(v.witness, backmap)
                 notes.append(
                     f"{REACH} printed only the first and last states of its {n}-event witness;"
                     " no trace (check with nusmv or embedded for one)"
                 )
-            elif len(trace.states) > 1:
-                notes.append(f"{REACH} does not print the inputs of the witness's event")
             if v.witness.imprecise:
                 notes.append(f"{REACH} reports an imprecise witness")
         verdicts[p.name] = PartVerdict(status, "; ".join(notes), trace)
@@ -559,7 +611,7 @@ class ITSChecker:
                 left = max(budget - spent, 0.0)
                 if tool == REACH:
                     rr = run(reach_command(binary, "model.gal", "model.prop"), timeout=left, cwd=d)
-                    parts.update(interpret_reach(rr, props, export.backmap))
+                    parts.update(interpret_reach(rr, props, export.backmap, target.grafcet))
                     states = states if states is not None else parse_reach_output(rr.stdout).states
                 else:
                     rr = run(ctl_command(binary, "model.gal", "model.ctl"), timeout=left, cwd=d)

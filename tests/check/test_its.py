@@ -383,7 +383,10 @@ def test_fake_its_end_to_end(tmp_path: Path, monkeypatch) -> None:
     t = rs[3].trace
     assert t is not None and t.kind == "counterexample"
     assert [st.active for st in t.states] == [frozenset({"10", "20"}), frozenset({"11", "20"})]
-    assert dict(t.states[1].values) == {"ugv_dropDone": 0}
+    assert dict(t.states[1].values) == {"ugv_dropDone": False}
+    assert dict(t.states[1].values)["ugv_dropDone"] is False  # GAL's 0/1 as a bool
+    # its-reach prints no inputs: the reference semantics recovered them (none true)
+    assert t.states[1].inputs and not any(v for _, v in t.states[1].inputs)
     assert replay_problems(t, target.grafcet) == []
     assert "no trace" in rs[4].message  # its-ctl verdicts come without traces
 
@@ -445,3 +448,18 @@ def test_its_availability(tmp_path: Path, monkeypatch) -> None:
     rs = gone.check(target, qs, assumption="none", timeout=5)
     assert {r.status for r in rs} == {Status.TOOL_ERROR}
     assert "not found" in rs[0].message
+
+
+def test_infer_event_finds_the_inputs_of_one_event() -> None:
+    from grafcet2smv.check.its import infer_event
+    from grafcet2smv.check.verdict import TraceState
+
+    target, _ = handover()
+    g = target.grafcet
+    before = TraceState(frozenset({"11", "20"}), (("ugv_dropDone", False),))
+    after = TraceState(frozenset({"12", "20"}), (("ugv_dropDone", False),))
+    got = infer_event(g, before, after)
+    assert got is not None and [n for n, v in got if v] == ["ugv_startFinished"]
+    # a final state no event leads to
+    jump = TraceState(frozenset({"16", "20"}), (("ugv_dropDone", True),))
+    assert infer_event(g, before, jump, cap=200) is None
