@@ -53,16 +53,17 @@ def lint_pattern(lp: LoadedPattern, library: Library) -> list[LintIssue]:
     p, src = lp.pattern, str(lp.path)
     issues: list[LintIssue] = []
     cats = set(library.vocabulary.categories)
-    used: list[tuple[str, str]] = [("select", c) for c in p.select.category]
-    for f in (p.select.first, p.select.second):
+    used: list[tuple[list[str | int], str]] = [(["select", "category"], c) for c in p.select.category]
+    for side, f in (("first", p.select.first), ("second", p.select.second)):
         if f is not None:
-            used += [("select", c) for c in f.category]
+            used += [(["select", side, "category"], c) for c in f.category]
     if p.check is not None:
-        used += [("check", c) for c in (p.check.category, *p.check.categories) if c]
+        used += [(["check", "category"], c) for c in (p.check.category,) if c]
+        used += [(["check", "categories"], c) for c in p.check.categories]
     for where, c in used:
         if c not in cats:
             issues.append(
-                LintIssue(src, lp.line_of([where]), f"unknown category {c!r}; the vocabulary has {', '.join(sorted(cats))}")
+                LintIssue(src, lp.line_of(where), f"unknown category {c!r}; the vocabulary has {', '.join(sorted(cats))}")
             )
     env = environment(library.folder)
     ctx = {**_synthetic(p.select.scope), "plan_name": "lint"}

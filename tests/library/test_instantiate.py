@@ -1,0 +1,70 @@
+"""Instantiation: sandboxed templates, quoted ids, resolved formulas, default queries."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from grafcet2smv.ctl import syntax as s
+from grafcet2smv.errors import InputError
+from grafcet2smv.grafcet.expr import StepVar
+from grafcet2smv.library import default_queries, instantiate, load_library
+from grafcet2smv.library.instantiate import quote
+from grafcet2smv.plan.load import load_plan
+from grafcet2smv.transform.plan_to_grafcet import plan_to_grafcet
+
+DATA = Path(__file__).resolve().parents[1] / "data" / "verify"
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+
+
+def test_quote_keeps_odd_ids_one_argument() -> None:
+    assert quote("ugv_drop") == "ugv_drop"
+    assert quote("x; y") == '"x; y"'
+    assert quote('a"b') == '"a\\"b"'
+
+
+def test_odd_ids_resolve_to_their_steps() -> None:
+    pg = plan_to_grafcet(load_plan(DATA / "odd_ids.json").plan)
+    lib = load_library()
+    insts = {i.id: i for i in instantiate(lib, pg, [lib.get("no-shared-place")])}
+    inst = insts["no-shared-place[go (fast),there]"]
+    assert inst.text == 'AG !(active("go (fast)") & active(there))'
+    preds = [f for f in s.subformulas(inst.formula) if isinstance(f, s.Pred)]
+    assert {p.expr for p in preds} == {StepVar(pg.trace.command_step["go (fast)"]), StepVar(pg.trace.command_step["there"])}
+
+
+def test_default_queries_of_the_handover() -> None:
+    pg = plan_to_grafcet(load_plan(EXAMPLES / "package_handover.json").plan)
+    qs = {q.id: q for q in default_queries(pg)}
+    assert qs["no-shared-place[ugv_to_handover,uav_to_handover]"].text == (
+        "AG !(active(ugv_to_handover) & active(uav_to_handover))"
+    )
+    assert qs["condition-reachable[ugv_drop]"].text == "EF var(ugv_dropDone)"
+    assert "missions-end" in qs and "no-circular-wait" not in qs  # only ctl-kind properties
+    assert all(not isinstance(f, s.Call | s.Name) for q in qs.values() for f in s.subformulas(q.formula))
+
+
+def test_sandbox_refuses_attribute_escapes(tmp_path: Path) -> None:
+    (tmp_path / "p.yaml").write_text(
+        'id: evil\ntitle: t\nkind: ctl\nselect: {scope: plan}\nrationale: r\n'
+        "formula: \"{{ ''.__class__.__mro__[1].__subclasses__() }}\"\n",
+        encoding="utf-8",
+    )
+    lib = load_library(tmp_path)
+    pg = plan_to_grafcet(load_plan(EXAMPLES / "package_handover.json").plan)
+    with pytest.raises(InputError) as e:
+        instantiate(lib, pg, lib.patterns)
+    assert "template error" in str(e.value) and e.value.line == 6
+
+
+def test_formula_naming_unknown_command_is_located(tmp_path: Path) -> None:
+    (tmp_path / "p.yaml").write_text(
+        'id: typo\ntitle: t\nkind: ctl\nselect: {scope: plan}\nrationale: r\nformula: "EF done(ugv_dorp)"\n',
+        encoding="utf-8",
+    )
+    lib = load_library(tmp_path)
+    pg = plan_to_grafcet(load_plan(EXAMPLES / "package_handover.json").plan)
+    with pytest.raises(InputError) as e:
+        instantiate(lib, pg, lib.patterns)
+    assert "ugv_drop" in str(e.value) and e.value.line == 6

@@ -1,0 +1,74 @@
+"""Selectors: which commands, pairs, missions and conditions a pattern is instantiated for."""
+
+from __future__ import annotations
+
+from grafcet2smv.library.load import load_library
+from grafcet2smv.library.model import CommandFilter, Selector
+from grafcet2smv.library.select import bindings, same_place
+from grafcet2smv.plan.model import Command, Plan
+
+VOCAB = load_library().vocabulary
+
+
+def motion(cid: str, x: float, y: float, z: float | None = None) -> dict:
+    params = {"pos_x": x, "pos_y": y, "vel": 1.0}
+    if z is not None:
+        params["pos_z"] = z
+    return {"id": cid, "command": "flyTo" if z is not None else "driveTo", "params": params}
+
+
+def plan(safety: float, *missions: list[dict]) -> Plan:
+    return Plan.model_validate({
+        "safety_distance": safety,
+        "vehicles": [{"id": f"v{i}", "type": "UGV"} for i in range(len(missions))],
+        "missions": [{"vehicle": f"v{i}", "commands": cmds} for i, cmds in enumerate(missions)],
+    })
+
+
+def pairs(p: Plan, relation: tuple[str, ...], cat: str = "motion") -> list[tuple[str, ...]]:
+    sel = Selector(scope="pair", first=CommandFilter(category=(cat,)), second=CommandFilter(category=(cat,)), relation=relation)
+    return [b.key for b in bindings(sel, p, VOCAB)]
+
+
+def test_same_place_ignores_altitude_and_uses_safety_distance() -> None:
+    ugv = Command.model_validate(motion("a", 8.0, 3.0))
+    uav = Command.model_validate(motion("b", 8.0, 3.0, 2.0))
+    near = Command.model_validate(motion("c", 8.3, 3.0, 2.0))
+    far = Command.model_validate(motion("d", 8.6, 3.0))
+    assert same_place(ugv, uav, 0.5)
+    assert same_place(ugv, uav, 0.0)  # identical x/y is the same place even with no safety distance
+    assert same_place(ugv, near, 0.5)
+    assert not same_place(ugv, near, 0.0)
+    assert not same_place(ugv, far, 0.5)
+
+
+def test_same_place_pairs_only_across_vehicles_and_unordered() -> None:
+    p = plan(0.5,
+             [motion("a1", 8.0, 3.0), motion("a2", 8.0, 3.1)],
+             [motion("b1", 8.0, 3.0, 2.0), motion("b2", 0.0, 0.0, 2.0)])
+    assert pairs(p, ("different-vehicles", "same-place")) == [("a1", "b1"), ("a2", "b1")]
+
+
+def test_ordered_pairs_in_one_mission() -> None:
+    p = Plan.model_validate({
+        "vehicles": [{"id": "v", "type": "UGV"}],
+        "missions": [{"vehicle": "v", "commands": [
+            {"id": "g1", "command": "grab", "params": {"object": "box"}},
+            {"id": "d0", "command": "drop", "params": {"object": "crate"}},
+            {"id": "d1", "command": "drop", "params": {"object": "box"}},
+        ]}],
+    })
+    sel = Selector(scope="pair", first=CommandFilter(category=("pick",)), second=CommandFilter(category=("place",)),
+                   relation=("second-after-first", "same-object"))
+    assert [b.key for b in bindings(sel, p, VOCAB)] == [("g1", "d1")]
+
+
+def test_condition_and_mission_scopes() -> None:
+    p = plan(0.0, [{"id": "a", "command": "start"}, {"id": "b", "command": "stop"}],
+             [{"id": "c", "command": "takeOff", "conditions": ["b"]}, {"id": "d", "command": "land", "conditions": ["b"]}])
+    conds = bindings(Selector(scope="condition"), p, VOCAB)
+    assert [(b.key, b.context["var"], b.context["waiters"]) for b in conds] == [(("b",), "bDone", ["c", "d"])]
+    missions = bindings(Selector(scope="mission"), p, VOCAB)
+    assert [(b.context["first"], b.context["last"]) for b in missions] == [("a", "b"), ("c", "d")]
+    cmds = bindings(Selector(scope="command", category=("begin",)), p, VOCAB)
+    assert [b.key for b in cmds] == [("a",), ("c",)]
