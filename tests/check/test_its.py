@@ -460,6 +460,14 @@ def test_infer_event_finds_the_inputs_of_one_event() -> None:
     after = TraceState(frozenset({"12", "20"}), (("ugv_dropDone", False),))
     got = infer_event(g, before, after)
     assert got is not None and [n for n, v in got if v] == ["ugv_startFinished"]
-    # a final state no event leads to
-    jump = TraceState(frozenset({"16", "20"}), (("ugv_dropDone", True),))
+    # one event can pass 12..15 (five inputs true; the drop then starts the UAV):
+    # beyond 200 tries, within the default cap
+    jump = TraceState(frozenset({"16", "21"}), (("ugv_dropDone", True),))
     assert infer_event(g, before, jump, cap=200) is None
+    found = infer_event(g, before, jump)
+    assert found is not None and sum(1 for _, v in found if v) == 5
+    # a state no single event reaches (the UAV cannot start before the drop is done)
+    assert (
+        infer_event(g, before, TraceState(frozenset({"11", "21"}), (("ugv_dropDone", False),)))
+        is None
+    )
