@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import Any
+from typing import Annotated, Any
 
 import typer
 
@@ -25,7 +25,9 @@ def _rules_path(path: Path | None) -> Path:
 
 @rules_app.command("check")
 def check(
-    rules: Path | None = typer.Argument(None, help="Rule file (default: the shipped geofence rules)."),
+    rules: Annotated[
+        Path | None, typer.Argument(help="Rule file (default: the shipped geofence rules).")
+    ] = None,
 ) -> None:
     """Parse and check a rule file; print each rule with the join order the engine uses."""
     from ..runtime.engine import join_order
@@ -37,7 +39,10 @@ def check(
     for kind in ("class", "objectproperty", "dataproperty", "builtin"):
         names = [n for n, k in v.kinds.items() if k.value == kind]
         typer.echo(f"  {kind}: {', '.join(names) or '-'}")
-    typer.echo(f"  actuator: {', '.join(sorted(v.actuators)) or '-'}; fault: {', '.join(sorted(v.faults)) or '-'}")
+    typer.echo(
+        f"  actuator: {', '.join(sorted(v.actuators)) or '-'};"
+        f" fault: {', '.join(sorted(v.faults)) or '-'}"
+    )
     for r in rs.rules:
         typer.echo(f"{r.name} (line {r.line}): {r}")
         typer.echo(f"  join order: {', '.join(a.predicate for a in join_order(r, v.kinds))}")
@@ -68,7 +73,9 @@ def _load_ticks(path: Path) -> list[dict[str, Any]]:
         try:
             data = json.loads(line)
         except json.JSONDecodeError as exc:
-            raise InputError(f"malformed JSON: {exc.msg}", source=str(path), line=n, column=exc.colno) from None
+            raise InputError(
+                f"malformed JSON: {exc.msg}", source=str(path), line=n, column=exc.colno
+            ) from None
         if not isinstance(data, dict) or "facts" not in data or "time" not in data:
             raise InputError("a tick needs 'time' and 'facts'", source=str(path), line=n)
         out.append(data)
@@ -77,11 +84,17 @@ def _load_ticks(path: Path) -> list[dict[str, Any]]:
 
 @rules_app.command("crosscheck")
 def crosscheck(
-    ticks: Path = typer.Argument(..., help="ticks.jsonl written by `grafcet2smv simulate --record-ticks`."),
-    rules: Path | None = typer.Option(None, "--rules", help="Rule file (default: the shipped geofence rules)."),
-    limit: int = typer.Option(20, "--limit", min=1, help="At most this many ticks (one Pellet run each, ~1-2 s)."),
+    ticks: Annotated[
+        Path, typer.Argument(help="ticks.jsonl written by `grafcet2smv simulate --record-ticks`.")
+    ],
+    rules: Annotated[
+        Path | None, typer.Option("--rules", help="Rule file (default: the geofence rules).")
+    ] = None,
+    limit: Annotated[
+        int, typer.Option("--limit", min=1, help="At most this many ticks (one Pellet run each).")
+    ] = 20,
 ) -> None:
-    """Run Pellet on each recorded tick and compare its inferred faults and setpoints with the engine's."""
+    """Run Pellet on each recorded tick; compare its faults and setpoints with the engine's."""
     from ..runtime.kb import kb_from_json
     from ..runtime.owl import compare_tick
     from ..runtime.parser import load_rules
@@ -93,7 +106,9 @@ def crosscheck(
         try:
             kb = kb_from_json(t["facts"])
         except Exception as exc:
-            raise InputError(f"tick at t={t['time']}: bad facts ({exc})", source=str(ticks)) from None
+            raise InputError(
+                f"tick at t={t['time']}: bad facts ({exc})", source=str(ticks)
+            ) from None
         cmp = compare_tick(rs, kb, float(t["time"]))
         recorded = {(c[1], c[2], c[3]) for c in t.get("conclusions", [])}
         replay = {(p, s, v) for p, s, v in cmp.engine}
@@ -101,7 +116,9 @@ def crosscheck(
         if recorded and recorded != replay:
             status += " (replay differs from the recorded run)"
         disagree += not cmp.agree
-        facts = ", ".join(f"{p}({s}, {v!r})" if v is not None else f"{p}({s})" for p, s, v in sorted(cmp.engine))
+        facts = ", ".join(
+            f"{p}({s}, {v!r})" if v is not None else f"{p}({s})" for p, s, v in sorted(cmp.engine)
+        )
         typer.echo(f"t={t['time']:8.2f}s {status}: {len(cmp.engine)} conclusion(s) {facts}")
         if not cmp.agree:
             typer.echo(f"    engine only: {sorted(cmp.engine - cmp.pellet)}")

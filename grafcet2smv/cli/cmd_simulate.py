@@ -1,10 +1,12 @@
-"""``grafcet2smv simulate``: run the plan in the pybullet harness with the runtime geofence guards."""
+"""``grafcet2smv simulate``: run the plan in the pybullet harness with the geofence guards."""
 
 from __future__ import annotations
 
 import json
 import sys
+from collections.abc import Callable
 from pathlib import Path
+from typing import Annotated
 
 import typer
 
@@ -16,17 +18,32 @@ DEFAULT_RULES = "rules/geofence.swrl"
 
 
 def simulate(
-    plan: Path = typer.Argument(..., help="A mission plan (JSON or timepoint listing)."),
-    scenario: Path | None = typer.Option(None, "--scenario", help="Scenario YAML (default: the shipped handover hall)."),
-    rules: Path | None = typer.Option(None, "--rules", help="SWRL rule file (default: the shipped geofence rules)."),
-    no_guards: bool = typer.Option(False, "--no-guards", help="Run the rules as a monitor only: no reaction."),
-    out: Path = typer.Option(Path("sim-out"), "--out", help="Output folder (report.json, events.jsonl, trajectory.png)."),
-    gui: bool = typer.Option(False, "--gui", help="Open a pybullet window (real time) instead of DIRECT mode."),
-    record_ticks: bool = typer.Option(False, "--record-ticks", help="Also write ticks.jsonl for `rules crosscheck`."),
-    quiet: bool = typer.Option(False, "--quiet", "-q", help="Print the summary only, not every event."),
+    plan: Annotated[Path, typer.Argument(help="A mission plan (JSON or timepoint listing).")],
+    scenario: Annotated[
+        Path | None, typer.Option("--scenario", help="Scenario YAML (default: the handover hall).")
+    ] = None,
+    rules: Annotated[
+        Path | None, typer.Option("--rules", help="SWRL rule file (default: the geofence rules).")
+    ] = None,
+    no_guards: Annotated[
+        bool, typer.Option("--no-guards", help="Run the rules as a monitor only: no reaction.")
+    ] = False,
+    out: Annotated[
+        Path,
+        typer.Option("--out", help="Output folder: report.json, events.jsonl, log.jsonl, PNG."),
+    ] = Path("sim-out"),
+    gui: Annotated[
+        bool, typer.Option("--gui", help="Open a pybullet window (real time) instead of DIRECT.")
+    ] = False,
+    record_ticks: Annotated[
+        bool, typer.Option("--record-ticks", help="Also write ticks.jsonl for `rules crosscheck`.")
+    ] = False,
+    quiet: Annotated[
+        bool, typer.Option("--quiet", "-q", help="Print the summary only, not every event.")
+    ] = False,
 ) -> None:
-    """Simulate the plan's missions (GRAFCET semantics) with the guards; exit 1 unless it succeeds safely."""
-    from ..runtime.notify import ConsoleSink, JsonlSink
+    """Simulate the plan's missions with the guards; exit 1 unless it succeeds safely."""
+    from ..runtime.notify import ConsoleSink, Event, JsonlSink
     from ..runtime.parser import load_rules
     from ..sim.harness import Harness, SimOptions
     from ..sim.picture import draw
@@ -36,11 +53,15 @@ def simulate(
 
     loaded = load_input(plan)
     if loaded.plan_grafcet is None:
-        raise InputError("simulate needs a mission plan, not a bare GRAFCET model", source=str(plan))
+        raise InputError(
+            "simulate needs a mission plan, not a bare GRAFCET model", source=str(plan)
+        )
     pg = loaded.plan_grafcet
     sc_path = scenario or asset_dir("runtime") / DEFAULT_SCENARIO
     sc = load_scenario(sc_path)
-    check_against_plan(sc, [v.id for v in pg.plan.vehicles], [a.id for a in pg.plan.areas], str(sc_path))
+    check_against_plan(
+        sc, [v.id for v in pg.plan.vehicles], [a.id for a in pg.plan.areas], str(sc_path)
+    )
     ruleset = load_rules(rules or asset_dir("runtime") / DEFAULT_RULES)
     try:
         out.mkdir(parents=True, exist_ok=True)
@@ -48,16 +69,26 @@ def simulate(
     except OSError as exc:
         raise InputError(f"cannot write: {exc.strerror}", source=str(out)) from None
     with events_file:
-        sinks = [JsonlSink(events_file)]
+        sinks: list[Callable[[Event], None]] = [JsonlSink(events_file)]
         if not quiet:
             sinks.append(ConsoleSink(sys.stdout))
-        res = Harness(pg, sc, ruleset, SimOptions(guards=not no_guards, gui=gui, realtime=gui, record_ticks=record_ticks), sinks).run()
+        res = Harness(
+            pg,
+            sc,
+            ruleset,
+            SimOptions(guards=not no_guards, gui=gui, realtime=gui, record_ticks=record_ticks),
+            sinks,
+        ).run()
     name = pg.plan.name or plan.stem
     data = report_data(res, name, sc.name)
     (out / "report.json").write_text(report_json(data), encoding="utf-8")
-    (out / "log.jsonl").write_text("".join(json.dumps(e, sort_keys=True) + "\n" for e in res.log), encoding="utf-8")
+    (out / "log.jsonl").write_text(
+        "".join(json.dumps(e, sort_keys=True) + "\n" for e in res.log), encoding="utf-8"
+    )
     if record_ticks:
-        (out / "ticks.jsonl").write_text("".join(json.dumps(t, sort_keys=True) + "\n" for t in res.ticks), encoding="utf-8")
+        (out / "ticks.jsonl").write_text(
+            "".join(json.dumps(t, sort_keys=True) + "\n" for t in res.ticks), encoding="utf-8"
+        )
     kinds = {v.id: v.type for v in pg.plan.vehicles}
     title = f"{name} in {sc.name} — guards {'on' if not no_guards else 'off (monitor only)'}: " + (
         "success" if res.success else "FAILURE"
@@ -65,8 +96,10 @@ def simulate(
     draw(res, sc, kinds, title, out / "trajectory.png")
     for line in summary_lines(data):
         typer.echo(line)
-    typer.echo(f"wrote {out / 'report.json'}, {out / 'events.jsonl'}, {out / 'log.jsonl'}, {out / 'trajectory.png'}"
-               + (f", {out / 'ticks.jsonl'}" if record_ticks else ""))
+    typer.echo(
+        f"wrote {out / 'report.json'}, {out / 'events.jsonl'}, {out / 'log.jsonl'},"
+        f" {out / 'trajectory.png'}" + (f", {out / 'ticks.jsonl'}" if record_ticks else "")
+    )
     raise typer.Exit(EXIT_OK if res.success else EXIT_VIOLATED)
 
 

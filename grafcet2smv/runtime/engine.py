@@ -94,7 +94,7 @@ def join_order(rule: Rule, kinds: dict[str, Kind]) -> tuple[Atom, ...]:
 
 
 class CompiledRule:
-    """A rule compiled to closures over a slot array; ``run`` feeds ``emit`` one slot copy per match."""
+    """A rule compiled to closures over a slot array; ``run`` returns one slot copy per match."""
 
     def __init__(self, rule: Rule, vocab_kinds: dict[str, Kind], ctx: list[KnowledgeBase]) -> None:
         self.rule = rule
@@ -136,29 +136,35 @@ class CompiledRule:
             return ("const", t.value)
         return ("const", t.name)
 
-    def _step(self, atom: Atom, kind: Kind, bound: set[Variable], k: Cont, table: dict[str, Builtin]) -> Cont:
+    def _step(
+        self, atom: Atom, kind: Kind, bound: set[Variable], k: Cont, table: dict[str, Builtin]
+    ) -> Cont:
         ctx = self._ctx
         terms = [self._term(t, bound) for t in atom.args]
         pred = atom.predicate
         if kind is Kind.CLASS:
             mode, x = terms[0]
             if mode == "bind":
+
                 def scan_class(b: Binding) -> None:
                     for ind in tuple(ctx[0].classes.get(pred, ())):
                         b[x] = ind
                         k(b)
+
                 return scan_class
 
             def check_class(b: Binding) -> None:
                 v = b[x] if mode == "slot" else x
                 if v in ctx[0].classes.get(pred, ()):
                     k(b)
+
             return check_class
         if kind in (Kind.OBJECT, Kind.DATA):
             store = "objects" if kind is Kind.OBJECT else "data"
             (sm, sx), (om, ox) = terms
             if sm != "bind":
                 if om == "bind":
+
                     def scan_from_subject(b: Binding) -> None:
                         by = getattr(ctx[0], store).get(pred)
                         if by is None:
@@ -166,6 +172,7 @@ class CompiledRule:
                         for o in tuple(by.get(b[sx] if sm == "slot" else sx, ())):
                             b[ox] = o
                             k(b)
+
                     return scan_from_subject
 
                 def check_pair(b: Binding) -> None:
@@ -177,6 +184,7 @@ class CompiledRule:
                         if v == o and type(v) is type(o):
                             k(b)
                             return
+
                 return check_pair
 
             def scan_all(b: Binding) -> None:
@@ -191,6 +199,7 @@ class CompiledRule:
                             k(b)
                         elif o == (b[ox] if om == "slot" else ox):
                             k(b)
+
             return scan_all
         builtin = table[local_name(pred)]
         return self._builtin_step(builtin, terms, k)
@@ -234,6 +243,7 @@ class CompiledRule:
                     want = b[rx] if rmode == "slot" else rx
                     if want == result and isinstance(want, bool) == isinstance(result, bool):
                         k(b)
+
             return function
 
         def test(b: Binding) -> None:
@@ -244,6 +254,7 @@ class CompiledRule:
                 return
             if ok:
                 k(b)
+
         return test
 
 
@@ -269,11 +280,17 @@ class Engine:
             atoms = []
             for a in c.rule.head:
                 refs = [self._ref(c, t) for t in a.args]
-                atoms.append(_HeadAtom(a.predicate, kinds[a.predicate], refs[0], refs[1] if len(refs) > 1 else None))
+                atoms.append(
+                    _HeadAtom(
+                        a.predicate, kinds[a.predicate], refs[0], refs[1] if len(refs) > 1 else None
+                    )
+                )
             self._heads.append(atoms)
         self._names = [tuple((v.name, i) for v, i in c.slots.items()) for c in self.compiled]
         actuators = ruleset.vocabulary.actuators
-        derived = {a.predicate for r in ruleset.rules for a in r.head if a.predicate not in actuators}
+        derived = {
+            a.predicate for r in ruleset.rules for a in r.head if a.predicate not in actuators
+        }
         read = {a.predicate for r in ruleset.rules for a in r.body}
         self.needs_fixpoint = bool(derived & read)
 
@@ -287,7 +304,7 @@ class Engine:
         return ("const", t.name)
 
     def run(self, kb: KnowledgeBase) -> TickResult:
-        """Return the conclusions and rule failures derived from ``kb`` (which gains derived facts)."""
+        """Return the conclusions and rule failures derived from ``kb`` (it gains derived facts)."""
         self._ctx[0] = kb
         out = TickResult()
         seen: set[tuple[Any, ...]] = set()
@@ -305,7 +322,11 @@ class Engine:
                 for m in matches:
                     for h in heads:
                         s = m[h.subject[1]] if h.subject[0] == "slot" else h.subject[1]
-                        v = None if h.value is None else (m[h.value[1]] if h.value[0] == "slot" else h.value[1])
+                        v = (
+                            None
+                            if h.value is None
+                            else (m[h.value[1]] if h.value[0] == "slot" else h.value[1])
+                        )
                         bindings = tuple((n, m[i]) for n, i in names)
                         key = (c.rule.name, h.predicate, s, (type(v).__name__, v), bindings)
                         if key in seen:
@@ -317,8 +338,8 @@ class Engine:
                         if h.kind is Kind.CLASS:
                             new |= kb.add_class(h.predicate, s)
                         elif h.kind is Kind.OBJECT:
-                            new |= kb.add_object(h.predicate, s, v)
-                        else:
+                            new |= kb.add_object(h.predicate, s, str(v))
+                        elif v is not None:
                             new |= kb.add_data(h.predicate, s, v)
             if not self.needs_fixpoint or not new:
                 break

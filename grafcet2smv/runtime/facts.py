@@ -19,7 +19,7 @@ from .kb import KnowledgeBase
 
 @dataclass(frozen=True)
 class VehicleState:
-    """What a vehicle reports: class, position (None when lost), heading, speed, time stamp, path."""
+    """What a vehicle reports: class, position (None when lost), heading, speed, stamp, path."""
 
     id: str
     kind: str
@@ -52,7 +52,7 @@ class FactBuilder:
         self.area_geometry = {a.id: prep(Polygon(a.polygon)) for a in self.areas}
 
     def build(self, states: Iterable[VehicleState]) -> KnowledgeBase:
-        """Return the knowledge base of one tick for ``states`` (already checked by the fail-safe)."""
+        """Return the knowledge base of one tick for ``states`` (passed by the fail-safe)."""
         kb = KnowledgeBase()
         areas = kb.classes[self.area_class]
         for aid, geom in self.area_geometry.items():

@@ -114,19 +114,25 @@ class Guard:
                     active[key] = self._event(now, c, by_id.get(c.subject))
         for vid, reason in failsafe.items():
             st = by_id[vid]
-            pos = st.position if st.position and all(math.isfinite(x) for x in st.position) else None
+            pos = (
+                st.position if st.position and all(math.isfinite(x) for x in st.position) else None
+            )
             active[(vid, FAILSAFE, "-", "")] = Event(now, vid, FAILSAFE, RISING, "-", reason, pos)
         for f in result.failures:
-            active[("-", RULE_ERROR, f.rule, f.message)] = Event(now, "-", RULE_ERROR, RISING, f.rule, f.message)
+            active[("-", RULE_ERROR, f.rule, f.message)] = Event(
+                now, "-", RULE_ERROR, RISING, f.rule, f.message
+            )
         events: list[Event] = []
         for key, ev in active.items():
             if key not in self._active:
                 events.append(ev)
         for key, ev in self._active.items():
             if key not in active:
-                st = by_id.get(ev.vehicle)
-                pos = st.position if st is not None and st.position is not None else ev.position
-                events.append(Event(now, ev.vehicle, ev.kind, FALLING, ev.rule, ev.message, pos, ev.area))
+                now_st = by_id.get(ev.vehicle)
+                pos = now_st.position if now_st is not None and now_st.position else ev.position
+                events.append(
+                    Event(now, ev.vehicle, ev.kind, FALLING, ev.rule, ev.message, pos, ev.area)
+                )
         self._active = active
         for ev in events:
             self.notifier.emit(ev)

@@ -55,15 +55,21 @@ class KnowledgeBase:
         return {
             "classes": {c: sorted(m) for c, m in sorted(self.classes.items()) if m},
             "objects": {
-                p: {s: list(o) for s, o in sorted(by.items()) if o} for p, by in sorted(self.objects.items())
+                p: {s: list(o) for s, o in sorted(by.items()) if o}
+                for p, by in sorted(self.objects.items())
             },
-            "data": {p: {s: list(v) for s, v in sorted(by.items()) if v} for p, by in sorted(self.data.items())},
+            "data": {
+                p: {s: list(v) for s, v in sorted(by.items()) if v}
+                for p, by in sorted(self.data.items())
+            },
             "geometry": {i: _wkt(g) for i, g in sorted(self.geometry.items())},
         }
 
 
 def _wkt(geom: Any) -> str:
-    inner = getattr(geom, "context", geom)  # a shapely PreparedGeometry keeps its source in .context
+    inner = getattr(
+        geom, "context", geom
+    )  # a shapely PreparedGeometry keeps its source in .context
     return str(inner.wkt)
 
 

@@ -18,7 +18,10 @@ FALLING = "cleared"
 
 @dataclass(frozen=True)
 class Event:
-    """A notification: time, vehicle, kind (Fault, ImpendingFault, FailSafe, RuleError), edge, rule, message, position."""
+    """A notification: time, vehicle, kind, edge (raised/cleared), rule, message, position, area.
+
+    Kinds: the fault predicates of the rules (Fault, ImpendingFault), FailSafe, RuleError.
+    """
 
     time: float
     vehicle: str
@@ -39,9 +42,12 @@ class Event:
 
     def line(self) -> str:
         """Return a one-line console text of the event."""
-        where = "" if self.position is None else " at ({:.2f}, {:.2f}, {:.2f})".format(*self.position)
+        where = (
+            "" if self.position is None else " at ({:.2f}, {:.2f}, {:.2f})".format(*self.position)
+        )
         area = f" [{self.area}]" if self.area else ""
-        return f"t={self.time:7.2f}s {self.vehicle}: {self.kind} {self.edge} by {self.rule}{area}: {self.message}{where}"
+        head = f"t={self.time:7.2f}s {self.vehicle}: {self.kind} {self.edge} by {self.rule}"
+        return f"{head}{area}: {self.message}{where}"
 
 
 Sink = Callable[[Event], None]
@@ -85,4 +91,6 @@ class Notifier:
             try:
                 sink(event)
             except Exception as exc:  # an integration's bug must not stop the guards
-                self.history.append(Event(event.time, event.vehicle, "SinkError", RISING, "-", repr(exc)))
+                self.history.append(
+                    Event(event.time, event.vehicle, "SinkError", RISING, "-", repr(exc))
+                )

@@ -61,7 +61,11 @@ def _term(t: Term) -> str:
 
 
 def _head_name(atom: Atom, ruleset: RuleSet) -> str:
-    return atom.predicate + SETPOINT_SUFFIX if atom.predicate in ruleset.vocabulary.actuators else atom.predicate
+    return (
+        atom.predicate + SETPOINT_SUFFIX
+        if atom.predicate in ruleset.vocabulary.actuators
+        else atom.predicate
+    )
 
 
 def rule_text(ruleset: RuleSet, index: int) -> str:
@@ -103,7 +107,9 @@ def pellet_conclusions(ruleset: RuleSet, kb: KnowledgeBase) -> set[Fact]:
     vocab = ruleset.vocabulary
     world = owl.World()
     onto = world.get_ontology(ONTOLOGY_IRI)
-    heads = {(_head_name(a, ruleset), vocab.kinds[a.predicate]) for r in ruleset.rules for a in r.head}
+    heads = {
+        (_head_name(a, ruleset), vocab.kinds[a.predicate]) for r in ruleset.rules for a in r.head
+    }
     with onto:
         ents: dict[str, Any] = {}
         for name, kind in vocab.kinds.items():
@@ -116,7 +122,7 @@ def pellet_conclusions(ruleset: RuleSet, kb: KnowledgeBase) -> set[Fact]:
         for name in PRECOMPUTED:
             if vocab.kinds.get(name) is Kind.BUILTIN:
                 ents[name] = type(name, (owl.ObjectProperty,), {"namespace": onto})
-        for name, kind in heads:
+        for name, _kind in heads:
             if name not in ents:
                 ents[name] = type(name, (owl.DataProperty,), {"namespace": onto})
         inds: dict[str, Any] = {}
@@ -136,20 +142,24 @@ def pellet_conclusions(ruleset: RuleSet, kb: KnowledgeBase) -> set[Fact]:
                 for o in objs:
                     if prop in ents:
                         getattr(ind(s), prop).append(ind(o))
-        for prop, by in kb.data.items():
-            for s, vals in by.items():
+        for dprop, dby in kb.data.items():
+            for s, vals in dby.items():
                 for v in vals:
-                    if prop in ents:
-                        getattr(ind(s), prop).append(v)
+                    if dprop in ents:
+                        getattr(ind(s), dprop).append(v)
         for rel, x, a in precomputed_relations(kb):
             if rel in ents:
                 getattr(ind(x), rel).append(ind(a))
         for i in range(len(ruleset.rules)):
             owl.Imp(namespace=onto).set_as_rule(rule_text(ruleset, i), namespaces=[onto])
     try:
-        owl.sync_reasoner_pellet(world, infer_property_values=True, infer_data_property_values=True, debug=0)
+        owl.sync_reasoner_pellet(
+            world, infer_property_values=True, infer_data_property_values=True, debug=0
+        )
     except Exception as exc:
-        raise ToolError(f"Pellet failed: {str(exc).strip().splitlines()[-1] if str(exc).strip() else exc!r}") from None
+        raise ToolError(
+            f"Pellet failed: {str(exc).strip().splitlines()[-1] if str(exc).strip() else exc!r}"
+        ) from None
     out: set[Fact] = set()
     for name, kind in heads:
         ent = ents[name]
@@ -159,7 +169,13 @@ def pellet_conclusions(ruleset: RuleSet, kb: KnowledgeBase) -> set[Fact]:
                 out.add((pred, i.name, None))
         else:
             for s, o in ent.get_relations():
-                out.add((pred, s.name, o.name if hasattr(o, "name") and kind is Kind.OBJECT else _value(o)))
+                out.add(
+                    (
+                        pred,
+                        s.name,
+                        o.name if hasattr(o, "name") and kind is Kind.OBJECT else _value(o),
+                    )
+                )
     world.close()
     return out
 
@@ -192,6 +208,8 @@ def compare_tick(ruleset: RuleSet, kb: KnowledgeBase, time: float = 0.0) -> Tick
     """Return the comparison of the engine and Pellet on the tick ``kb``."""
     from .kb import kb_from_json
 
-    engine = engine_conclusions(ruleset, kb_from_json(kb.to_json()))  # run() adds derived facts: use a copy
+    engine = engine_conclusions(
+        ruleset, kb_from_json(kb.to_json())
+    )  # run() adds derived facts: use a copy
     pellet = pellet_conclusions(ruleset, kb)
     return TickComparison(time, frozenset(engine), frozenset(pellet))

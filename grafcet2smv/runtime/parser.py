@@ -19,9 +19,16 @@ every builtin input) is bound by the body (Motik, Sattler, Studer: DL-safe rules
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 from lark import Lark, Token, Transformer, v_args
-from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken, VisitError
+from lark.exceptions import (
+    UnexpectedCharacters,
+    UnexpectedEOF,
+    UnexpectedInput,
+    UnexpectedToken,
+    VisitError,
+)
 
 from ..errors import InputError
 from .builtins import builtin_table, local_name
@@ -80,11 +87,19 @@ class _Build(Transformer):  # type: ignore[type-arg]
 
     def string(self, tok: Token, dtype: Token | None) -> Literal:
         text = str(tok)[1:-1].encode().decode("unicode_escape")
-        if dtype is not None and local_name(str(dtype)) in ("double", "float", "decimal", "integer", "int"):
+        if dtype is not None and local_name(str(dtype)) in (
+            "double",
+            "float",
+            "decimal",
+            "integer",
+            "int",
+        ):
             try:
                 return Literal(float(text))
             except ValueError:
-                raise InputError(f"{text!r} is not a number", line=tok.line, column=tok.column) from None
+                raise InputError(
+                    f"{text!r} is not a number", line=tok.line, column=tok.column
+                ) from None
         if dtype is not None and local_name(str(dtype)) == "boolean":
             return Literal(text == "true")
         return Literal(text)
@@ -102,7 +117,9 @@ class _Build(Transformer):  # type: ignore[type-arg]
         return Individual(str(tok))
 
     def atom(self, pred: Token, *args: Term | None) -> Atom:
-        return Atom(str(pred), tuple(a for a in args if a is not None), pred.line or 0, pred.column or 0)
+        return Atom(
+            str(pred), tuple(a for a in args if a is not None), pred.line or 0, pred.column or 0
+        )
 
     def atoms(self, *atoms: Atom) -> tuple[Atom, ...]:
         return atoms
@@ -123,14 +140,35 @@ def _decl_kind(name: str) -> Kind | str:
 def _syntax_error(exc: UnexpectedInput, text: str, source: str) -> InputError:
     if isinstance(exc, UnexpectedEOF):
         lines = text.splitlines() or [""]
-        return InputError("unexpected end of the rule file", source=source, line=len(lines), column=len(lines[-1]) + 1)
+        return InputError(
+            "unexpected end of the rule file",
+            source=source,
+            line=len(lines),
+            column=len(lines[-1]) + 1,
+        )
     if isinstance(exc, UnexpectedToken):
         expected = sorted(exc.expected)[:6]
-        what = f"unexpected {exc.token!r}" if exc.token.type != "$END" else "unexpected end of the rule file"
-        return InputError(f"{what}; expected one of {', '.join(expected)}", source=source, line=exc.line, column=exc.column)
+        what = (
+            f"unexpected {exc.token!r}"
+            if exc.token.type != "$END"
+            else "unexpected end of the rule file"
+        )
+        return InputError(
+            f"{what}; expected one of {', '.join(expected)}",
+            source=source,
+            line=exc.line,
+            column=exc.column,
+        )
     if isinstance(exc, UnexpectedCharacters):
-        return InputError(f"unexpected character {exc.char!r}", source=source, line=exc.line, column=exc.column)
-    return InputError(str(exc), source=source, line=getattr(exc, "line", None), column=getattr(exc, "column", None))
+        return InputError(
+            f"unexpected character {exc.char!r}", source=source, line=exc.line, column=exc.column
+        )
+    return InputError(
+        str(exc),
+        source=source,
+        line=getattr(exc, "line", None),
+        column=getattr(exc, "column", None),
+    )
 
 
 def parse_rules(text: str, source: str = "<rules>") -> RuleSet:
@@ -165,15 +203,23 @@ def parse_rules(text: str, source: str = "<rules>") -> RuleSet:
         kind = _decl_kind(child.data)
         for tok in child.children[0]:
             name = str(tok)
-            where = {"source": source, "line": tok.line, "column": tok.column}
+            where: dict[str, Any] = {"source": source, "line": tok.line, "column": tok.column}
             if isinstance(kind, Kind):
                 if name in kinds and kinds[name] is not kind:
-                    raise InputError(f"{name} is declared both {kinds[name].value} and {kind.value}", **where)
+                    raise InputError(
+                        f"{name} is declared both {kinds[name].value} and {kind.value}", **where
+                    )
                 if kind is Kind.BUILTIN and local_name(name) not in implemented:
                     raise InputError(
-                        f"builtin {name} is not implemented (known: {', '.join(sorted(implemented))})", **where
+                        f"builtin {name} is not implemented"
+                        f" (known: {', '.join(sorted(implemented))})",
+                        **where,
                     )
-                if ":" in name and name.split(":")[0] not in prefixes and name.split(":")[0] != "swrlb":
+                if (
+                    ":" in name
+                    and name.split(":")[0] not in prefixes
+                    and name.split(":")[0] != "swrlb"
+                ):
                     raise InputError(f"undeclared prefix in {name}", **where)
                 kinds[name] = kind
             else:
@@ -181,7 +227,9 @@ def parse_rules(text: str, source: str = "<rules>") -> RuleSet:
     for group, label in ((actuators, "actuator"), (faults, "fault")):
         for name in group:
             if kinds.get(name) is not Kind.DATA:
-                raise InputError(f"{label} {name} must be declared as a dataproperty", source=source)
+                raise InputError(
+                    f"{label} {name} must be declared as a dataproperty", source=source
+                )
     vocab = Vocabulary(kinds, frozenset(actuators), frozenset(faults), prefixes)
     seen: set[str] = set()
     for rule in rules:
@@ -207,19 +255,35 @@ def check_rule(rule: Rule, vocab: Vocabulary, source: str) -> None:
     table = builtin_table()
     for part, atoms in (("body", rule.body), ("head", rule.head)):
         for atom in atoms:
-            where = {"source": source, "line": atom.line, "column": atom.column}
+            where: dict[str, Any] = {"source": source, "line": atom.line, "column": atom.column}
             kind = vocab.kinds.get(atom.predicate)
             if kind is None:
-                raise InputError(f"rule {rule.name}: unknown predicate {atom.predicate} (declare it in the header)", **where)
+                raise InputError(
+                    f"rule {rule.name}: unknown predicate {atom.predicate}"
+                    " (declare it in the header)",
+                    **where,
+                )
             ok, need = _arity_ok(atom, kind)
             if not ok:
-                raise InputError(f"rule {rule.name}: {atom.predicate} takes {need}, not {len(atom.args)}", **where)
+                raise InputError(
+                    f"rule {rule.name}: {atom.predicate} takes {need}, not {len(atom.args)}",
+                    **where,
+                )
             if part == "head" and kind is Kind.BUILTIN:
-                raise InputError(f"rule {rule.name}: a builtin ({atom.predicate}) cannot be a conclusion", **where)
+                raise InputError(
+                    f"rule {rule.name}: a builtin ({atom.predicate}) cannot be a conclusion",
+                    **where,
+                )
             if kind in (Kind.CLASS, Kind.OBJECT) and any(isinstance(a, Literal) for a in atom.args):
-                raise InputError(f"rule {rule.name}: {atom.predicate} takes individuals, not data literals", **where)
+                raise InputError(
+                    f"rule {rule.name}: {atom.predicate} takes individuals, not data literals",
+                    **where,
+                )
             if kind is Kind.DATA and isinstance(atom.args[0], Literal):
-                raise InputError(f"rule {rule.name}: the subject of {atom.predicate} must be an individual", **where)
+                raise InputError(
+                    f"rule {rule.name}: the subject of {atom.predicate} must be an individual",
+                    **where,
+                )
             if kind is Kind.OBJECT and isinstance(atom.args[1], Literal):
                 raise InputError(f"rule {rule.name}: {atom.predicate} links individuals", **where)
     bound: set[Variable] = set()
@@ -241,15 +305,20 @@ def check_rule(rule: Rule, vocab: Vocabulary, source: str) -> None:
         atom = pending[0]
         free = [str(v) for v in atom.variables() if v not in bound]
         raise InputError(
-            f"rule {rule.name} is unsafe: {', '.join(free)} in {atom.predicate} is bound by no body atom",
-            source=source, line=atom.line, column=atom.column,
+            f"rule {rule.name} is unsafe: {', '.join(free)} in {atom.predicate}"
+            " is bound by no body atom",
+            source=source,
+            line=atom.line,
+            column=atom.column,
         )
     for atom in rule.head:
         for v in atom.variables():
             if v not in bound:
                 raise InputError(
                     f"rule {rule.name} is unsafe: head variable {v} is not bound in the body",
-                    source=source, line=atom.line, column=atom.column,
+                    source=source,
+                    line=atom.line,
+                    column=atom.column,
                 )
 
 

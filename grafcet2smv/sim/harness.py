@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -36,7 +36,7 @@ RECORD_EVERY = 5.0  # seconds between recorded ticks when nothing changes
 
 @dataclass(frozen=True)
 class SimOptions:
-    """How to run: with the guards reacting, a GUI window, recording guard ticks for the crosscheck."""
+    """How to run: guards reacting or not, a GUI window, recording ticks for the crosscheck."""
 
     guards: bool = True
     gui: bool = False
@@ -99,19 +99,22 @@ class Harness:
         scenario: Scenario,
         ruleset: RuleSet,
         options: SimOptions = SimOptions(),
-        sinks: list[Callable[[Event], None]] | None = None,
+        sinks: Sequence[Callable[[Event], None]] | None = None,
     ) -> None:
         self.pg = pg
         self.sc = scenario
         self.opt = options
         plan = pg.plan
-        self.area_rings: dict[str, tuple[tuple[float, float], ...]] = {a.id: a.polygon for a in plan.areas}
+        self.area_rings: dict[str, tuple[tuple[float, float], ...]] = {
+            a.id: a.polygon for a in plan.areas
+        }
         for a in scenario.restricted_areas:
             self.area_rings[a.id] = a.polygon
         self.area_polys = {a: Polygon(r) for a, r in self.area_rings.items()}
         margin = scenario.guards.margin
         self.vehicles = {
-            v.id: Vehicle.create(v.id, v.type, scenario.vehicle(v.id), self.area_polys, margin) for v in plan.vehicles
+            v.id: Vehicle.create(v.id, v.type, scenario.vehicle(v.id), self.area_polys, margin)
+            for v in plan.vehicles
         }
         self.notifier = Notifier(list(sinks or []))
         self.notifier.add(self._on_event)
@@ -124,14 +127,18 @@ class Harness:
             notifier=self.notifier,
         )
         self.mission = MissionRunner(pg)
-        self.objects = {o.id: (o.position[0], o.position[1], o.size[2] / 2) for o in scenario.objects}
+        self.objects = {
+            o.id: (o.position[0], o.position[1], o.size[2] / 2) for o in scenario.objects
+        }
         self.half_height = {o.id: o.size[2] / 2 for o in scenario.objects}
         self.carried_by: dict[str, str] = {}
         self.running: dict[str, float] = {}  # command -> start time
         self.t = 0.0
         self.log: list[dict[str, Any]] = []
         self.metrics = {v: {a: Metrics() for a in self.area_rings} for v in self.vehicles}
-        self.traj: dict[str, list[tuple[float, float, float, float, float]]] = {v: [] for v in self.vehicles}
+        self.traj: dict[str, list[tuple[float, float, float, float, float]]] = {
+            v: [] for v in self.vehicles
+        }
         self.slowed: dict[str, list[tuple[float, float]]] = {v: [] for v in self.vehicles}
         self.last_reading: dict[str, VehicleState] = {}
         self.ticks: list[dict[str, Any]] = []
@@ -148,10 +155,19 @@ class Harness:
             return
         veh = self.vehicles.get(ev.vehicle)
         if veh is not None and veh.learn_area(ev.area, self.area_polys[ev.area]):
-            self._log("replan", ev.vehicle, f"planner now avoids {ev.area}; new path {_fmt_path(veh.path)}")
+            self._log(
+                "replan",
+                ev.vehicle,
+                f"planner now avoids {ev.area}; new path {_fmt_path(veh.path)}",
+            )
 
     def _log(self, kind: str, vehicle: str, message: str, command: str | None = None) -> None:
-        entry: dict[str, Any] = {"time": round(self.t, 4), "kind": kind, "vehicle": vehicle, "message": message}
+        entry: dict[str, Any] = {
+            "time": round(self.t, 4),
+            "kind": kind,
+            "vehicle": vehicle,
+            "message": message,
+        }
         if command is not None:
             entry["command"] = command
         self.log.append(entry)
@@ -200,7 +216,10 @@ class Harness:
         if obj is None or obj not in self.objects:
             return False
         ox, oy, _ = self.objects[obj]
-        if math.hypot(ox - veh.x, oy - veh.y) > REACH or self.carried_by.get(obj) not in (None, veh.id):
+        if math.hypot(ox - veh.x, oy - veh.y) > REACH or self.carried_by.get(obj) not in (
+            None,
+            veh.id,
+        ):
             return False
         if elapsed < self.sc.timing.grab_time:
             return False
@@ -222,14 +241,20 @@ class Harness:
 
     # -- sensing
     def _reading(self, veh: Vehicle) -> VehicleState:
-        good = VehicleState(veh.id, veh.kind, (veh.x, veh.y, veh.z), veh.heading, veh.speed, self.t, tuple(veh.path))
+        good = VehicleState(
+            veh.id, veh.kind, (veh.x, veh.y, veh.z), veh.heading, veh.speed, self.t, tuple(veh.path)
+        )
         for f in self.sc.sensor_faults:
             if f.vehicle == veh.id and f.start <= self.t < f.start + f.duration:
                 if f.kind == "missing":
                     return VehicleState(veh.id, veh.kind, None, stamp=self.t)
                 if f.kind == "nan":
-                    return VehicleState(veh.id, veh.kind, (math.nan, math.nan, math.nan), stamp=self.t)
-                return self.last_reading.get(veh.id, good)  # stale: the last good reading, old stamp
+                    return VehicleState(
+                        veh.id, veh.kind, (math.nan, math.nan, math.nan), stamp=self.t
+                    )
+                return self.last_reading.get(
+                    veh.id, good
+                )  # stale: the last good reading, old stamp
         self.last_reading[veh.id] = good
         return good
 
@@ -259,7 +284,12 @@ class Harness:
                     if self._progress(cid):
                         del self.running[cid]
                         self.mission.finish(cid)
-                        self._log("finished", self._vehicle_of(cid).id, self.pg.plan.commands[cid].command, cid)
+                        self._log(
+                            "finished",
+                            self._vehicle_of(cid).id,
+                            self.pg.plan.commands[cid].command,
+                            cid,
+                        )
                 states = [self._reading(v) for v in self.vehicles.values()]
                 tick = self.guard.tick(self.t, states)
                 self._apply(tick)
@@ -288,7 +318,9 @@ class Harness:
                 continue
             veh.loiter = sp.loiter
             if sp.speed is not None:
-                if sp.speed < min(veh.cruise, veh.guard_speed if veh.guard_speed is not None else veh.cruise):
+                if sp.speed < min(
+                    veh.cruise, veh.guard_speed if veh.guard_speed is not None else veh.cruise
+                ):
                     self.slowed[vid].append((veh.x, veh.y))
                 veh.set_guard_speed(sp.speed)
 
@@ -296,7 +328,11 @@ class Harness:
         sig = frozenset((c.rule, c.predicate, c.subject) for c in tick.result.conclusions)
         due = self.t - self._last_recorded >= RECORD_EVERY
         if sig != self._prev_sig or due:
-            if self._prev_tick is not None and sig != self._prev_sig and self._prev_tick.time > self._last_recorded:
+            if (
+                self._prev_tick is not None
+                and sig != self._prev_sig
+                and self._prev_tick.time > self._last_recorded
+            ):
                 self.ticks.append(_tick_record(self.guard, self._prev_tick))
             self.ticks.append(_tick_record(self.guard, tick))
             self._last_recorded = self.t
@@ -311,7 +347,9 @@ class Harness:
     def _measure(self, dt: float, n: int) -> None:
         w = self.world
         for vid, veh in self.vehicles.items():
-            w.set_pose(vid, veh.x, veh.y, veh.z + (0.05 if veh.kind == "UAV" else 0.15), veh.heading)
+            w.set_pose(
+                vid, veh.x, veh.y, veh.z + (0.05 if veh.kind == "UAV" else 0.15), veh.heading
+            )
             if n % 5 == 0:
                 self.traj[vid].append((round(self.t, 3), veh.x, veh.y, veh.z, veh.speed))
             here = Point(veh.x, veh.y)
@@ -378,7 +416,9 @@ def _tick_record(guard: Guard, tick: GuardTick) -> dict[str, Any]:
     }
 
 
-def _inflated(ring: tuple[tuple[float, float], ...], buffer: float) -> tuple[tuple[float, float], ...]:
+def _inflated(
+    ring: tuple[tuple[float, float], ...], buffer: float
+) -> tuple[tuple[float, float], ...]:
     if buffer <= 0:
         return ring
     poly = Polygon(ring).buffer(buffer, join_style="mitre", mitre_limit=2.0)

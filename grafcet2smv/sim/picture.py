@@ -20,55 +20,144 @@ def draw(res: SimResult, sc: Scenario, kinds: dict[str, str], title: str, out: P
 
     fig, ax = plt.subplots(figsize=(11, 6.2), dpi=110)
     (x0, y0), (x1, y1) = sc.hall.min, sc.hall.max
-    ax.add_patch(Patch([(x0, y0), (x1, y0), (x1, y1), (x0, y1)], closed=True, fill=False, lw=2.5, ec="0.4"))
+    ax.add_patch(
+        Patch([(x0, y0), (x1, y0), (x1, y1), (x0, y1)], closed=True, fill=False, lw=2.5, ec="0.4")
+    )
     ax.text(x0 + 0.1, y1 - 0.35, "factory hall", color="0.35", fontsize=9)
     if sc.target is not None:
-        ax.add_patch(Patch(sc.target.polygon, closed=True, fc="tab:green", alpha=0.15, ec="tab:green", lw=2, ls="--"))
+        ax.add_patch(
+            Patch(
+                sc.target.polygon,
+                closed=True,
+                fc="tab:green",
+                alpha=0.15,
+                ec="tab:green",
+                lw=2,
+                ls="--",
+            )
+        )
         cx = sum(p[0] for p in sc.target.polygon) / len(sc.target.polygon)
-        ax.text(cx, max(p[1] for p in sc.target.polygon) + 0.15, f"{sc.target.id} (fenced)", color="darkgreen",
-                ha="center", fontsize=9)
+        ax.text(
+            cx,
+            max(p[1] for p in sc.target.polygon) + 0.15,
+            f"{sc.target.id} (fenced)",
+            color="darkgreen",
+            ha="center",
+            fontsize=9,
+        )
     for aid, ring in res.areas.items():
-        ax.add_patch(Patch(ring, closed=True, fc="tab:red", alpha=0.18, ec="tab:red", lw=2, hatch="//"))
+        ax.add_patch(
+            Patch(ring, closed=True, fc="tab:red", alpha=0.18, ec="tab:red", lw=2, hatch="//")
+        )
         guarded = res.guarded.get(aid, ring)
         if guarded != ring:
-            ax.add_patch(Patch(guarded, closed=True, fill=False, ec="tab:red", lw=1, ls=":",
-                               label="guarded boundary (area + buffer)" if aid == next(iter(res.areas)) else None))
+            ax.add_patch(
+                Patch(
+                    guarded,
+                    closed=True,
+                    fill=False,
+                    ec="tab:red",
+                    lw=1,
+                    ls=":",
+                    label="guarded boundary (area + buffer)"
+                    if aid == next(iter(res.areas))
+                    else None,
+                )
+            )
         cx = sum(p[0] for p in ring) / len(ring)
         cy = sum(p[1] for p in ring) / len(ring)
-        ax.text(cx, cy, f"restricted\n{aid}", color="darkred", ha="center", va="center", fontsize=10, weight="bold")
+        ax.text(
+            cx,
+            cy,
+            f"restricted\n{aid}",
+            color="darkred",
+            ha="center",
+            va="center",
+            fontsize=10,
+            weight="bold",
+        )
         if aid in sc.pylons:
             from .world import PYLON_SPACING, _along
 
             pts = _along(ring, PYLON_SPACING)
-            ax.scatter([p[0] for p in pts], [p[1] for p in pts], s=14, c="darkorange", zorder=3,
-                       label="pylons" if aid == sc.pylons[0] else None)
+            ax.scatter(
+                [p[0] for p in pts],
+                [p[1] for p in pts],
+                s=14,
+                c="darkorange",
+                zorder=3,
+                label="pylons" if aid == sc.pylons[0] else None,
+            )
     for vid, traj in res.trajectories.items():
         if not traj:
             continue
         color = COLORS.get(kinds.get(vid, ""), "tab:gray")
-        ax.plot([p[1] for p in traj], [p[2] for p in traj], color=color, lw=1.8,
-                label=f"{vid} ({kinds.get(vid, '?')}) trajectory")
+        ax.plot(
+            [p[1] for p in traj],
+            [p[2] for p in traj],
+            color=color,
+            lw=1.8,
+            label=f"{vid} ({kinds.get(vid, '?')}) trajectory",
+        )
         ax.scatter([traj[0][1]], [traj[0][2]], marker="s", color=color, s=40, zorder=4)
-        ax.annotate(f"{vid} start", (traj[0][1], traj[0][2]), textcoords="offset points", xytext=(6, -12),
-                    fontsize=8, color=color)
+        ax.annotate(
+            f"{vid} start",
+            (traj[0][1], traj[0][2]),
+            textcoords="offset points",
+            xytext=(6, -12),
+            fontsize=8,
+            color=color,
+        )
     first = True
     for _vid, pts in res.slowed.items():
         if pts:
-            ax.scatter([p[0] for p in pts], [p[1] for p in pts], s=22, marker="o", facecolors="none",
-                       edgecolors="gold", linewidths=1.5, zorder=5, label="speed reduced by the guards" if first else None)
+            ax.scatter(
+                [p[0] for p in pts],
+                [p[1] for p in pts],
+                s=22,
+                marker="o",
+                facecolors="none",
+                edgecolors="gold",
+                linewidths=1.5,
+                zorder=5,
+                label="speed reduced by the guards" if first else None,
+            )
             first = False
-    labels = {"ImpendingFault": ("^", "darkorange", "impending fault raised"), "Fault": ("X", "red", "fault raised"),
-              "FailSafe": ("P", "black", "fail-safe (position lost)")}
+    labels = {
+        "ImpendingFault": ("^", "darkorange", "impending fault raised"),
+        "Fault": ("X", "red", "fault raised"),
+        "FailSafe": ("P", "black", "fail-safe (position lost)"),
+    }
     for kind, (marker, color, label) in labels.items():
-        evs = [e for e in res.events if e.kind == kind and e.edge == "raised" and e.position is not None]
+        evs = [
+            e
+            for e in res.events
+            if e.kind == kind and e.edge == "raised" and e.position is not None
+        ]
         if evs:
-            ax.scatter([e.position[0] for e in evs if e.position], [e.position[1] for e in evs if e.position],
-                       marker=marker, s=110, c=color, edgecolors="k", zorder=6, label=label)
+            ax.scatter(
+                [e.position[0] for e in evs if e.position],
+                [e.position[1] for e in evs if e.position],
+                marker=marker,
+                s=110,
+                c=color,
+                edgecolors="k",
+                zorder=6,
+                label=label,
+            )
     for obj, (x, y, _z) in res.objects.items():
         ax.scatter([x], [y], marker="D", s=50, c="saddlebrown", zorder=6, label=f"{obj} (final)")
     for o in sc.objects:
-        ax.scatter([o.position[0]], [o.position[1]], marker="D", s=50, facecolors="none", edgecolors="saddlebrown",
-                   zorder=6, label=f"{o.id} (start)")
+        ax.scatter(
+            [o.position[0]],
+            [o.position[1]],
+            marker="D",
+            s=50,
+            facecolors="none",
+            edgecolors="saddlebrown",
+            zorder=6,
+            label=f"{o.id} (start)",
+        )
     ax.set_xlim(x0 - 0.5, x1 + 0.5)
     ax.set_ylim(y0 - 0.5, y1 + 0.5)
     ax.set_aspect("equal")

@@ -22,7 +22,9 @@ def _inflate(poly: Polygon, margin: float) -> Polygon:
     return poly.buffer(margin, join_style="mitre", mitre_limit=2.0) if margin > 0 else poly
 
 
-def _usable(areas: Sequence[Polygon], start: Point2, goal: Point2, margin: float) -> list[tuple[Polygon, float]]:
+def _usable(
+    areas: Sequence[Polygon], start: Point2, goal: Point2, margin: float
+) -> list[tuple[Polygon, float]]:
     out = []
     ends = (Point(start), Point(goal))
     for poly in areas:
@@ -35,7 +37,9 @@ def _usable(areas: Sequence[Polygon], start: Point2, goal: Point2, margin: float
     return out
 
 
-def plan_path(start: Point2, goal: Point2, areas: Sequence[Polygon], margin: float = 0.4) -> tuple[Point2, ...]:
+def plan_path(
+    start: Point2, goal: Point2, areas: Sequence[Polygon], margin: float = 0.4
+) -> tuple[Point2, ...]:
     """Return the waypoints from ``start`` (excluded) to ``goal`` avoiding ``areas``."""
     usable = _usable(areas, start, goal, margin)
     blocks = [prep(_inflate(p, m).buffer(-1e-6)) for p, m in usable]

@@ -59,7 +59,8 @@ def summary_lines(data: dict[str, Any]) -> list[str]:
     lines = [
         f"{ok}: mission time {mt}, guards {'on' if data['guards'] else 'off (monitor only)'},"
         f" {data['faults']} fault(s), {data['impending_faults']} impending fault(s),"
-        f" {data['sim_time']:.1f} s simulated in {data['wall_time']:.2f} s ({data['speedup']}x real time)",
+        f" {data['sim_time']:.1f} s simulated in {data['wall_time']:.2f} s"
+        f" ({data['speedup']}x real time)",
     ]
     if data["error"]:
         lines.append(f"  GRAFCET error: {data['error']}")

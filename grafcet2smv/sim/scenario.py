@@ -69,7 +69,7 @@ class VehicleSetup(_Frozen):
 
 
 class Guards(_Frozen):
-    """Guard parameters: horizon (s), staleness limit (s), guarded buffer around areas (m), reactions.
+    """Guard parameters: horizon (s), staleness limit (s), buffer around areas (m), reactions.
 
     ``buffer`` inflates each restricted area for the guards (the vehicle's
     reference point must stay that far out so its body stays out); ``margin``
@@ -103,7 +103,7 @@ class Timing(_Frozen):
 class Scenario(_Frozen):
     """A simulation world: hall, objects, target, restricted areas, vehicles, guards, timing."""
 
-    format: Literal["grafcet2smv/scenario@1"] = SCENARIO_FORMAT
+    format: Literal["grafcet2smv/scenario@1"] = "grafcet2smv/scenario@1"
     name: str = "scenario"
     hall: Hall = Hall()
     objects: tuple[SceneObject, ...] = ()
@@ -177,18 +177,30 @@ def load_scenario(path: Path) -> Scenario:
     return parse_scenario(text, str(path))
 
 
-def check_against_plan(sc: Scenario, vehicles: Sequence[str], areas: Sequence[str], source: str) -> None:
-    """Raise InputError if the scenario names a vehicle or area the plan and scenario do not have."""
+def check_against_plan(
+    sc: Scenario, vehicles: Sequence[str], areas: Sequence[str], source: str
+) -> None:
+    """Raise InputError if the scenario names a vehicle or area that does not exist."""
     known_areas = set(areas) | {a.id for a in sc.restricted_areas}
     for i, v in enumerate(sc.vehicles):
         if v.id not in vehicles:
-            raise InputError(f"vehicle {v.id!r} is not in the plan ({', '.join(vehicles)})", source=source, path=f"vehicles[{i}].id")
+            raise InputError(
+                f"vehicle {v.id!r} is not in the plan ({', '.join(vehicles)})",
+                source=source,
+                path=f"vehicles[{i}].id",
+            )
         for a in v.ignore_areas:
             if a not in known_areas:
-                raise InputError(f"unknown restricted area {a!r}", source=source, path=f"vehicles[{i}].ignore_areas")
+                raise InputError(
+                    f"unknown restricted area {a!r}",
+                    source=source,
+                    path=f"vehicles[{i}].ignore_areas",
+                )
     for a in sc.pylons:
         if a not in known_areas:
             raise InputError(f"unknown restricted area {a!r}", source=source, path="pylons")
     for i, f in enumerate(sc.sensor_faults):
         if f.vehicle not in vehicles:
-            raise InputError(f"unknown vehicle {f.vehicle!r}", source=source, path=f"sensor_faults[{i}].vehicle")
+            raise InputError(
+                f"unknown vehicle {f.vehicle!r}", source=source, path=f"sensor_faults[{i}].vehicle"
+            )

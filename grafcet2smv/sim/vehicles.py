@@ -1,4 +1,4 @@
-"""Return the kinematic vehicles: a unicycle UGV and a UAV with altitude, each with its own planner."""
+"""Return the kinematic vehicles: a unicycle UGV and a UAV with altitude, each with a planner."""
 
 from __future__ import annotations
 
@@ -21,7 +21,7 @@ def _wrap(a: float) -> float:
 
 @dataclass
 class Vehicle:
-    """A simulated vehicle: pose, speed, path, the guards' limit and the areas its planner processes."""
+    """A simulated vehicle: pose, speed, path, guard setpoints, the areas its planner knows."""
 
     id: str
     kind: str
@@ -42,7 +42,9 @@ class Vehicle:
     replans: int = 0
 
     @classmethod
-    def create(cls, vid: str, kind: str, setup: VehicleSetup, areas: dict[str, Polygon], margin: float) -> Vehicle:
+    def create(
+        cls, vid: str, kind: str, setup: VehicleSetup, areas: dict[str, Polygon], margin: float
+    ) -> Vehicle:
         """Return a vehicle at its start pose that knows the areas it does not ignore."""
         known = {a: p for a, p in areas.items() if a not in setup.ignore_areas}
         x, y, z = setup.start
@@ -67,7 +69,9 @@ class Vehicle:
         """Plan a path to ``goal`` around the known areas and cruise at ``speed``."""
         self.cruise = min(speed, self.max_speed)
         self.guard_speed = None  # a new speed command supersedes the guards' setpoint
-        self.path = list(plan_path((self.x, self.y), goal, list(self.known_areas.values()), self.margin))
+        self.path = list(
+            plan_path((self.x, self.y), goal, list(self.known_areas.values()), self.margin)
+        )
         if z is not None and self.airborne_kind:
             self.goal_z = z
 
@@ -78,7 +82,9 @@ class Vehicle:
         self.known_areas[area] = poly
         goal = self.goal
         if goal is not None:
-            self.path = list(plan_path((self.x, self.y), goal, list(self.known_areas.values()), self.margin))
+            self.path = list(
+                plan_path((self.x, self.y), goal, list(self.known_areas.values()), self.margin)
+            )
             self.replans += 1
             self.guard_speed = None
         return True
@@ -95,7 +101,11 @@ class Vehicle:
     @property
     def arrived(self) -> bool:
         """Return True when no waypoint is left, the vehicle is still and at its altitude goal."""
-        return not self.path and self.speed < 1e-6 and (self.goal_z is None or abs(self.z - self.goal_z) < 1e-6)
+        return (
+            not self.path
+            and self.speed < 1e-6
+            and (self.goal_z is None or abs(self.z - self.goal_z) < 1e-6)
+        )
 
     def _remaining(self) -> float:
         total, x, y = 0.0, self.x, self.y
@@ -107,7 +117,9 @@ class Vehicle:
     def _target_speed(self, heading_error: float) -> float:
         v = min(self.cruise, self.max_speed, math.sqrt(2 * self.setup.decel * self._remaining()))
         if not self.airborne_kind:
-            v *= max(0.0, math.cos(heading_error)) ** 2  # a unicycle turns (in place) before it drives
+            v *= (
+                max(0.0, math.cos(heading_error)) ** 2
+            )  # a unicycle turns (in place) before it drives
         if self.guard_speed is not None:
             v = min(v, self.guard_speed)
         if self.loiter or self.hold:
@@ -118,7 +130,11 @@ class Vehicle:
         """Advance the vehicle by ``dt`` seconds."""
         if self.airborne_kind and self.goal_z is not None and not (self.loiter or self.hold):
             dz = self.goal_z - self.z
-            self.z = self.goal_z if abs(dz) <= CLIMB_RATE * dt else self.z + math.copysign(CLIMB_RATE * dt, dz)
+            self.z = (
+                self.goal_z
+                if abs(dz) <= CLIMB_RATE * dt
+                else self.z + math.copysign(CLIMB_RATE * dt, dz)
+            )
         if not self.path:
             self._brake(dt)
             return

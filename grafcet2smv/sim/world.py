@@ -8,7 +8,7 @@ and the contact queries between vehicles and pylons.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 from .scenario import Scenario
@@ -21,7 +21,12 @@ PYLON_HEIGHT = 1.0
 class World:
     """A pybullet client holding the scene; ``close`` disconnects it."""
 
-    def __init__(self, scenario: Scenario, areas: dict[str, Sequence[tuple[float, float]]], gui: bool = False) -> None:
+    def __init__(
+        self,
+        scenario: Scenario,
+        areas: Mapping[str, Sequence[tuple[float, float]]],
+        gui: bool = False,
+    ) -> None:
         p = _import_pybullet()
         self.p: Any = p
         self.cid: int = p.connect(p.GUI if gui else p.DIRECT)
@@ -30,20 +35,31 @@ class World:
         self.bodies: dict[str, int] = {}
         self._static(scenario, areas)
 
-    def _box(self, half: Sequence[float], pos: Sequence[float], color: Sequence[float], yaw: float = 0.0) -> int:
+    def _box(
+        self, half: Sequence[float], pos: Sequence[float], color: Sequence[float], yaw: float = 0.0
+    ) -> int:
         p = self.p
         col = p.createCollisionShape(p.GEOM_BOX, halfExtents=list(half), physicsClientId=self.cid)
-        vis = p.createVisualShape(p.GEOM_BOX, halfExtents=list(half), rgbaColor=list(color), physicsClientId=self.cid)
+        vis = p.createVisualShape(
+            p.GEOM_BOX, halfExtents=list(half), rgbaColor=list(color), physicsClientId=self.cid
+        )
         orn = p.getQuaternionFromEuler([0, 0, yaw])
         return int(p.createMultiBody(0, col, vis, list(pos), orn, physicsClientId=self.cid))
 
-    def _wall(self, a: Sequence[float], b: Sequence[float], height: float, thick: float, color: Sequence[float]) -> int:
+    def _wall(
+        self,
+        a: Sequence[float],
+        b: Sequence[float],
+        height: float,
+        thick: float,
+        color: Sequence[float],
+    ) -> int:
         length = math.dist(a, b)
         mid = ((a[0] + b[0]) / 2, (a[1] + b[1]) / 2, height / 2)
         yaw = math.atan2(b[1] - a[1], b[0] - a[0])
         return self._box((length / 2, thick / 2, height / 2), mid, color, yaw)
 
-    def _static(self, sc: Scenario, areas: dict[str, Sequence[tuple[float, float]]]) -> None:
+    def _static(self, sc: Scenario, areas: Mapping[str, Sequence[tuple[float, float]]]) -> None:
         p = self.p
         plane = p.createCollisionShape(p.GEOM_PLANE, physicsClientId=self.cid)
         self.bodies["floor"] = int(p.createMultiBody(0, plane, physicsClientId=self.cid))
@@ -63,11 +79,19 @@ class World:
 
     def _pylon(self, x: float, y: float) -> int:
         p = self.p
-        col = p.createCollisionShape(p.GEOM_CYLINDER, radius=PYLON_RADIUS, height=PYLON_HEIGHT, physicsClientId=self.cid)
-        vis = p.createVisualShape(
-            p.GEOM_CYLINDER, radius=PYLON_RADIUS, length=PYLON_HEIGHT, rgbaColor=[1, 0.4, 0, 1], physicsClientId=self.cid
+        col = p.createCollisionShape(
+            p.GEOM_CYLINDER, radius=PYLON_RADIUS, height=PYLON_HEIGHT, physicsClientId=self.cid
         )
-        return int(p.createMultiBody(0, col, vis, [x, y, PYLON_HEIGHT / 2], physicsClientId=self.cid))
+        vis = p.createVisualShape(
+            p.GEOM_CYLINDER,
+            radius=PYLON_RADIUS,
+            length=PYLON_HEIGHT,
+            rgbaColor=[1, 0.4, 0, 1],
+            physicsClientId=self.cid,
+        )
+        return int(
+            p.createMultiBody(0, col, vis, [x, y, PYLON_HEIGHT / 2], physicsClientId=self.cid)
+        )
 
     def add_vehicle(self, vid: str, kind: str) -> int:
         """Create the body of a vehicle and return its id."""
@@ -82,7 +106,9 @@ class World:
         """Move body ``name`` to (x, y, z) with heading ``yaw``."""
         p = self.p
         orn = p.getQuaternionFromEuler([0, 0, yaw])
-        p.resetBasePositionAndOrientation(self.bodies[name], [x, y, z], orn, physicsClientId=self.cid)
+        p.resetBasePositionAndOrientation(
+            self.bodies[name], [x, y, z], orn, physicsClientId=self.cid
+        )
 
     def touching_pylons(self, name: str, area: str) -> int:
         """Return how many pylons of ``area`` body ``name`` touches."""

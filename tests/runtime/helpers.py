@@ -21,8 +21,10 @@ def geofence() -> RuleSet:
     return load_rules(asset_dir("runtime") / "rules" / "geofence.swrl")
 
 
-def tick_kb(vehicles: list[tuple[str, str, tuple[float, float], tuple[float, float], float]]) -> KnowledgeBase:
-    """Return a tick's facts for (id, class, position, impending position, speed) with the square area."""
+def tick_kb(
+    vehicles: list[tuple[str, str, tuple[float, float], tuple[float, float], float]],
+) -> KnowledgeBase:
+    """Return a tick's facts for (id, class, position, impending position, speed), one area."""
     kb = KnowledgeBase()
     kb.add_class("RestrictedArea", "pylons")
     kb.geometry["pylons"] = prep(Polygon(SQUARE))

@@ -20,7 +20,10 @@ HEADER = "class V\ndataproperty x, out\nbuiltin swrlb:{b}\n"
 
 
 def _derive(builtin: str, body_args: str, x: float) -> list[object]:
-    rs = parse_rules(HEADER.format(b=builtin) + f"V(?v) ^ x(?v, ?x) ^ swrlb:{builtin}({body_args}) -> out(?v, ?r)\n")
+    rs = parse_rules(
+        HEADER.format(b=builtin)
+        + f"V(?v) ^ x(?v, ?x) ^ swrlb:{builtin}({body_args}) -> out(?v, ?r)\n"
+    )
     kb = KnowledgeBase()
     kb.add_class("V", "a")
     kb.add_data("x", "a", x)
@@ -39,7 +42,10 @@ def test_subtract_and_divide_take_the_result_first() -> None:
 def test_bound_result_is_a_test() -> None:
     multiply = T["multiply"]
     assert multiply.function and multiply.fn([0.5, 4.0]) == 2.0
-    rs = parse_rules(HEADER.format(b="multiply") + "V(?v) ^ x(?v, ?x) ^ swrlb:multiply(2.0, 0.5, ?x) -> out(?v, ?x)\n")
+    rs = parse_rules(
+        HEADER.format(b="multiply")
+        + "V(?v) ^ x(?v, ?x) ^ swrlb:multiply(2.0, 0.5, ?x) -> out(?v, ?x)\n"
+    )
     for x, hits in ((4.0, 1), (3.0, 0)):
         kb = KnowledgeBase()
         kb.add_class("V", "a")
@@ -50,11 +56,17 @@ def test_bound_result_is_a_test() -> None:
 @pytest.mark.parametrize(
     ("name", "a", "b", "want"),
     [
-        ("lessThan", 1.0, 2.0, True), ("lessThan", 2.0, 2.0, False),
-        ("lessThanOrEqual", 2.0, 2.0, True), ("greaterThan", 3.0, 2.0, True),
-        ("greaterThan", 2.0, 3.0, False), ("greaterThanOrEqual", 2.0, 2.0, True),
-        ("equal", 2.0, 2.0, True), ("equal", "a", "a", True), ("equal", "a", 1.0, False),
-        ("notEqual", 1.0, 2.0, True), ("notEqual", True, True, False),
+        ("lessThan", 1.0, 2.0, True),
+        ("lessThan", 2.0, 2.0, False),
+        ("lessThanOrEqual", 2.0, 2.0, True),
+        ("greaterThan", 3.0, 2.0, True),
+        ("greaterThan", 2.0, 3.0, False),
+        ("greaterThanOrEqual", 2.0, 2.0, True),
+        ("equal", 2.0, 2.0, True),
+        ("equal", "a", "a", True),
+        ("equal", "a", 1.0, False),
+        ("notEqual", 1.0, 2.0, True),
+        ("notEqual", True, True, False),
     ],
 )
 def test_comparisons(name: str, a: object, b: object, want: bool) -> None:

@@ -12,7 +12,9 @@ OUT = (1.0, 3.0)  # outside the square (4..6 x 1..5)
 IN = (5.0, 3.0)
 
 
-def _facts(kb_args: list[tuple[str, str, tuple[float, float], tuple[float, float], float]]) -> set[tuple[str, str, str, object]]:
+def _facts(
+    kb_args: list[tuple[str, str, tuple[float, float], tuple[float, float], float]],
+) -> set[tuple[str, str, str, object]]:
     res = Engine(geofence()).run(tick_kb(kb_args))
     assert res.failures == []
     return {(c.rule, c.predicate, c.subject, c.value) for c in res.conclusions}
@@ -40,7 +42,10 @@ def test_u1_impending_uav_is_slowed() -> None:
 
 def test_u2_uav_inside_loiters() -> None:
     got = _facts([("uav", "UAV", IN, OUT, 2.0)])
-    assert got == {("U2", "Fault", "uav", "The UAV is inside a restricted area"), ("U2", "Loiter", "uav", True)}
+    assert got == {
+        ("U2", "Fault", "uav", "The UAV is inside a restricted area"),
+        ("U2", "Loiter", "uav", True),
+    }
 
 
 def test_no_conclusion_outside_and_each_vehicle_separately() -> None:
@@ -60,7 +65,14 @@ def test_actuator_conclusions_do_not_feed_back_within_a_tick() -> None:
 def test_join_order_binds_before_it_tests() -> None:
     rs = geofence()
     order = [a.predicate for a in join_order(rs.rule("R1"), rs.vocabulary.kinds)]
-    assert order == ["UGV", "hasImpendingPosition", "Velocity", "swrlb:multiply", "RestrictedArea", "iswithin"]
+    assert order == [
+        "UGV",
+        "hasImpendingPosition",
+        "Velocity",
+        "swrlb:multiply",
+        "RestrictedArea",
+        "iswithin",
+    ]
     assert order.index("iswithin") > order.index("RestrictedArea")
 
 
@@ -98,7 +110,9 @@ def test_a_crashing_builtin_lookup_is_isolated() -> None:
     kb.add_class("A", "a")
     kb.add_object("at", "v", "nowhere")  # no geometry: the builtin raises
     res = Engine(rs).run(kb)
-    assert res.failures and res.failures[0].rule == "geo" and "no geometry" in res.failures[0].message
+    assert (
+        res.failures and res.failures[0].rule == "geo" and "no geometry" in res.failures[0].message
+    )
     assert [c.value for c in res.conclusions] == ["seen"]
 
 

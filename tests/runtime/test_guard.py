@@ -15,12 +15,16 @@ from tests.runtime.helpers import DATA, SQUARE, geofence
 PATH = ((8.0, 3.0),)
 
 
-def _ugv(x: float, speed: float, t: float, path: tuple[tuple[float, float], ...] = PATH) -> VehicleState:
+def _ugv(
+    x: float, speed: float, t: float, path: tuple[tuple[float, float], ...] = PATH
+) -> VehicleState:
     return VehicleState("ugv", "UGV", (x, 3.0, 0.0), 0.0, speed, t, path)
 
 
 def _guard(notifier: Notifier | None = None) -> Guard:
-    return Guard(geofence(), [AreaShape("pylons", SQUARE)], horizon=2.0, stale_after=0.5, notifier=notifier)
+    return Guard(
+        geofence(), [AreaShape("pylons", SQUARE)], horizon=2.0, stale_after=0.5, notifier=notifier
+    )
 
 
 def test_impending_fault_rises_once_and_falls() -> None:
@@ -60,7 +64,8 @@ def test_failsafe_missing_stale_and_nan() -> None:
     assert tick.setpoints["ugv"].speed == 0.0 and tick.setpoints["ugv"].failsafe
     assert tick.setpoints["uav"].loiter and tick.setpoints["uav"].failsafe  # stale: 0.8 s old
     assert {(e.vehicle, e.kind, e.message.split(" (")[0]) for e in seen} == {
-        ("ugv", "FailSafe", "position missing"), ("uav", "FailSafe", "position stale"),
+        ("ugv", "FailSafe", "position missing"),
+        ("uav", "FailSafe", "position stale"),
     }
     nan = VehicleState("ugv", "UGV", (math.nan, 3.0, 0.0), 0.0, 1.0, 1.1)
     tick = g.tick(1.1, [nan])

@@ -1,4 +1,4 @@
-"""Tests of the Pellet cross-check: the OWL translation, and agreement on recorded handover ticks."""
+"""Tests of the Pellet cross-check: the OWL translation, agreement on recorded handover ticks."""
 
 from __future__ import annotations
 
@@ -6,7 +6,12 @@ import pytest
 
 from grafcet2smv.errors import ExportError
 from grafcet2smv.runtime.kb import kb_from_json
-from grafcet2smv.runtime.owl import compare_tick, pellet_conclusions, precomputed_relations, rule_text
+from grafcet2smv.runtime.owl import (
+    compare_tick,
+    pellet_conclusions,
+    precomputed_relations,
+    rule_text,
+)
 from grafcet2smv.runtime.parser import parse_rules
 from tests.runtime.helpers import geofence, tick_kb
 from tests.sim.helpers import run
@@ -15,21 +20,29 @@ from tests.sim.helpers import run
 def test_rule_text_for_owlready2() -> None:
     text = rule_text(geofence(), 0)
     assert text == (
-        "UGV(?v), hasImpendingPosition(?v, ?p), RestrictedArea(?a), iswithin(?p, ?a), Velocity(?v, ?s),"
-        ' multiply(?n, 0.5, ?s) -> ImpendingFault(?v, "The UGV may enter a restricted area"), Velocity_setpoint(?v, ?n)'
+        "UGV(?v), hasImpendingPosition(?v, ?p), RestrictedArea(?a), iswithin(?p, ?a), Velocity(?v, ?s),"  # noqa: E501
+        ' multiply(?n, 0.5, ?s) -> ImpendingFault(?v, "The UGV may enter a restricted area"), Velocity_setpoint(?v, ?n)'  # noqa: E501
     )
     assert rule_text(geofence(), 3).endswith("Loiter_setpoint(?v, true)")
 
 
 def test_distance_has_no_owl_translation() -> None:
-    rs = parse_rules("class V\nobjectproperty at\ndataproperty d\nbuiltin distance\nV(?v) ^ at(?v, ?p) ^ distance(?x, ?v, ?p) -> d(?v, ?x)\n")
+    rs = parse_rules(
+        "class V\nobjectproperty at\ndataproperty d\nbuiltin distance\n"
+        "V(?v) ^ at(?v, ?p) ^ distance(?x, ?v, ?p) -> d(?v, ?x)\n"
+    )
     with pytest.raises(ExportError, match="no OWL translation"):
         rule_text(rs, 0)
 
 
 def test_iswithin_is_precomputed_from_the_geometry() -> None:
-    kb = tick_kb([("a", "UGV", (5.0, 3.0), (1.0, 1.0), 1.0), ("b", "UGV", (1.0, 1.0), (5.0, 2.0), 1.0)])
-    assert precomputed_relations(kb) == [("iswithin", "a.position", "pylons"), ("iswithin", "b.impending", "pylons")]
+    kb = tick_kb(
+        [("a", "UGV", (5.0, 3.0), (1.0, 1.0), 1.0), ("b", "UGV", (1.0, 1.0), (5.0, 2.0), 1.0)]
+    )
+    assert precomputed_relations(kb) == [
+        ("iswithin", "a.position", "pylons"),
+        ("iswithin", "b.impending", "pylons"),
+    ]
 
 
 def test_pellet_infers_the_fault_of_a_vehicle_inside() -> None:
@@ -53,7 +66,10 @@ def test_engine_agrees_with_pellet_on_recorded_handover_ticks() -> None:
     quiet = first(lambda t: not t["conclusions"] and t["time"] > 1)
     impending = first(lambda t: {c[1] for c in t["conclusions"]} == {"ImpendingFault", "Velocity"})
     inside = first(lambda t: "Fault" in {c[1] for c in t["conclusions"]})
-    results = [compare_tick(geofence(), kb_from_json(t["facts"]), float(t["time"])) for t in (quiet, impending, inside)]
+    results = [
+        compare_tick(geofence(), kb_from_json(t["facts"]), float(t["time"]))
+        for t in (quiet, impending, inside)
+    ]
     assert all(r.agree for r in results), [(r.engine, r.pellet) for r in results]
     assert results[0].engine == frozenset()
     assert ("ImpendingFault", "ugv", "The UGV may enter a restricted area") in results[1].pellet

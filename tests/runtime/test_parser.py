@@ -19,8 +19,8 @@ builtin swrlb:multiply, swrlb:lessThan, iswithin
 """
 
 PAPER = (
-    'UGV(?v) ^ hasImpendingPosition(?v, ?p) ^ RestrictedArea(?a) ^ iswithin(?p, ?a) ^ Velocity(?v, ?s)'
-    ' ^ swrlb:multiply(?n, 0.5, ?s) -> ImpendingFault(?v, "The UGV may enter a restricted area") ^ Velocity(?v, ?n)'
+    "UGV(?v) ^ hasImpendingPosition(?v, ?p) ^ RestrictedArea(?a) ^ iswithin(?p, ?a) ^ Velocity(?v, ?s)"  # noqa: E501
+    ' ^ swrlb:multiply(?n, 0.5, ?s) -> ImpendingFault(?v, "The UGV may enter a restricted area") ^ Velocity(?v, ?n)'  # noqa: E501
 )
 
 
@@ -28,7 +28,12 @@ def test_the_papers_rule_parses_verbatim() -> None:
     rs = parse_rules(HEADER + PAPER + "\n")
     (rule,) = rs.rules
     assert [a.predicate for a in rule.body] == [
-        "UGV", "hasImpendingPosition", "RestrictedArea", "iswithin", "Velocity", "swrlb:multiply",
+        "UGV",
+        "hasImpendingPosition",
+        "RestrictedArea",
+        "iswithin",
+        "Velocity",
+        "swrlb:multiply",
     ]
     mult = rule.body[-1]
     assert mult.args == (Variable("n"), Literal(0.5), Variable("s"))
@@ -47,7 +52,11 @@ def test_shipped_geofence_rules() -> None:
 
 
 def test_labels_comments_and_typed_literals() -> None:
-    text = HEADER + '# a comment\nslow: UGV(?v) ^ Velocity(?v, ?s) ^ swrlb:lessThan(?s, "2.5"^^xsd:double) -> ImpendingFault(?v, "x")\n'
+    text = (
+        HEADER
+        + "# a comment\nslow: UGV(?v) ^ Velocity(?v, ?s)"
+        + ' ^ swrlb:lessThan(?s, "2.5"^^xsd:double) -> ImpendingFault(?v, "x")\n'
+    )
     (rule,) = parse_rules(text).rules
     assert rule.name == "slow"
     assert rule.body[2].args[1] == Literal(2.5)
@@ -60,13 +69,13 @@ def _error(text: str) -> InputError:
 
 
 def test_syntax_error_has_line_and_column() -> None:
-    err = _error(HEADER + "UGV(?v) ^ Velocity(?v ?s) -> ImpendingFault(?v, \"x\")\n")
+    err = _error(HEADER + 'UGV(?v) ^ Velocity(?v ?s) -> ImpendingFault(?v, "x")\n')
     assert (err.line, err.column) == (8, 23)
     assert str(err).startswith("r.swrl:8:23: unexpected")
 
 
 def test_unknown_predicate_is_located() -> None:
-    err = _error(HEADER + "UGV(?v) ^\n  Speed(?v, ?s) -> ImpendingFault(?v, \"x\")\n")
+    err = _error(HEADER + 'UGV(?v) ^\n  Speed(?v, ?s) -> ImpendingFault(?v, "x")\n')
     assert "unknown predicate Speed" in err.message
     assert (err.line, err.column) == (9, 3)
 
@@ -83,7 +92,9 @@ def test_unsafe_builtin_input_is_rejected() -> None:
 
 
 def test_builtin_result_binds_a_head_variable() -> None:
-    rs = parse_rules(HEADER + "UGV(?v) ^ Velocity(?v, ?s) ^ swrlb:multiply(?n, 0.5, ?s) -> Velocity(?v, ?n)\n")
+    rs = parse_rules(
+        HEADER + "UGV(?v) ^ Velocity(?v, ?s) ^ swrlb:multiply(?n, 0.5, ?s) -> Velocity(?v, ?n)\n"
+    )
     assert rs.rules[0].head[0].args[1] == Variable("n")
 
 
@@ -108,7 +119,9 @@ def test_actuator_must_be_a_data_property() -> None:
 
 
 def test_duplicate_rule_names() -> None:
-    err = _error(HEADER + 'a: UGV(?v) -> ImpendingFault(?v, "x")\na: UGV(?v) -> ImpendingFault(?v, "y")\n')
+    err = _error(
+        HEADER + 'a: UGV(?v) -> ImpendingFault(?v, "x")\na: UGV(?v) -> ImpendingFault(?v, "y")\n'
+    )
     assert "used twice" in err.message
 
 

@@ -15,15 +15,23 @@ def test_rules_check_prints_rules_and_join_order(capsys: pytest.CaptureFixture[s
     assert main(["rules", "check"]) == 0
     out = capsys.readouterr().out
     assert "4 rule(s)" in out and "R1 (line 20):" in out
-    assert "join order: UGV, hasImpendingPosition, Velocity, swrlb:multiply, RestrictedArea, iswithin" in out
+    assert (
+        "join order: UGV, hasImpendingPosition, Velocity, swrlb:multiply, RestrictedArea, iswithin"
+        in out
+    )
 
 
-def test_rules_check_bad_file_is_one_located_line(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_rules_check_bad_file_is_one_located_line(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     bad = tmp_path / "bad.swrl"
     bad.write_text("class UGV\nUGV(?v) -> Speed(?v, 1.0)\n")
     assert main(["rules", "check", str(bad)]) == 2
     err = capsys.readouterr().err
-    assert err.strip() == f"error: {bad}:2:12: rule rule@2: unknown predicate Speed (declare it in the header)"
+    assert (
+        err.strip()
+        == f"error: {bad}:2:12: rule rule@2: unknown predicate Speed (declare it in the header)"
+    )
 
 
 def test_crosscheck_on_recorded_ticks(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

@@ -30,7 +30,11 @@ def scenario(name: str = "handover") -> Scenario:
 
 @cache
 def run(
-    name: str = "handover", guards: bool = True, record: bool = False, replan: bool = True, max_time: float = 0.0
+    name: str = "handover",
+    guards: bool = True,
+    record: bool = False,
+    replan: bool = True,
+    max_time: float = 0.0,
 ) -> SimResult:
     """Return the result of simulating the handover plan (cached: runs are deterministic)."""
     sc = scenario(name)

@@ -27,7 +27,9 @@ def test_simulate_guarded_handover(tmp_path: Path, capsys: pytest.CaptureFixture
     assert (tmp_path / "ticks.jsonl").read_text().count("\n") >= 3
 
 
-def test_simulate_without_guards_reports_the_entry(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_simulate_without_guards_reports_the_entry(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     assert main(["simulate", str(PLAN), "--no-guards", "--out", str(tmp_path), "-q"]) == 1
     out = capsys.readouterr().out
     assert "FAILURE" in out and "UNSAFE: 2 entries into a restricted area" in out
@@ -35,8 +37,12 @@ def test_simulate_without_guards_reports_the_entry(tmp_path: Path, capsys: pytes
     assert report["vehicles"]["ugv"]["pylons"]["entries"] == 2 and not report["safe"]
 
 
-def test_simulate_bad_scenario_is_one_located_line(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_simulate_bad_scenario_is_one_located_line(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     bad = DATA / "bad_value.yaml"
     assert main(["simulate", str(PLAN), "--scenario", str(bad), "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err.strip()
-    assert err.startswith(f"error: {bad}:5:16: vehicles[0].max_speed: Input should be greater than 0")
+    assert err.startswith(
+        f"error: {bad}:5:16: vehicles[0].max_speed: Input should be greater than 0"
+    )
