@@ -38,7 +38,7 @@ directive: "plan" value                 -> plan_name
          | "area" value point point point point*  -> area
 
 action: value value param*
-param: BARE "=" value
+param: (BARE | STRING) "=" value
 point: BARE "," BARE
 value: BARE | STRING
 
@@ -149,7 +149,9 @@ def parse_listing(
     actions: list[tuple[int, int, dict[str, Any], dict[tuple[Any, ...], tuple[int, int]]]] = []
     current_tp: int | None = None
     seen_action = False
-    for lineno, line in enumerate(text.splitlines(), start=1):
+    # only "\n" ends a line: the other characters str.splitlines() breaks at are text here
+    for lineno, raw_line in enumerate(text.split("\n"), start=1):
+        line = raw_line[:-1] if raw_line.endswith("\r") else raw_line
         body = line.split("#", 1)[0] if '"' not in line else line
         if not body.strip() or body.strip().startswith("#"):
             continue
@@ -211,11 +213,16 @@ def parse_listing(
         pars: dict[str, Any] = {}
         pos: dict[tuple[Any, ...], tuple[int, int]] = {(): (lineno, name_tok.column)}
         for key_tok, val_tok in params:
-            key = str(key_tok)
-            if key == "id":
+            quoted = key_tok.type == "STRING"  # "id"=... is a parameter named id
+            key = str(_value(key_tok)) if quoted else str(key_tok)
+            if key == "id" and not quoted:
+                if cid is not None:
+                    raise PlanSyntaxError(
+                        "id given twice", source=source, line=lineno, column=key_tok.column
+                    )
                 cid = str(_value(val_tok))
                 pos[("id",)] = (lineno, key_tok.column)
-            elif key == "after":
+            elif key == "after" and not quoted:
                 pos[("conditions", len(conditions))] = (lineno, key_tok.column)
                 conditions.append(str(_value(val_tok)))
             else:
@@ -274,6 +281,13 @@ def parse_listing(
 def _infer_type(vehicle: str) -> str | None:
     m = re.match(r"(ugv|uav|usv|uuv)(?:[_\-]?[0-9A-Za-z]*)?\Z", vehicle, re.IGNORECASE)
     return m.group(1).upper() if m else None
+
+
+def _fmt_key(key: str) -> str:
+    """Return a parameter name as the listing writes it: quoted when bare would misread it."""
+    if _BARE_OK.match(key) and key not in ("id", "after"):
+        return key
+    return json.dumps(key, ensure_ascii=False)
 
 
 def _fmt(value: Any) -> str:
@@ -335,7 +349,7 @@ def to_listing(plan: Plan) -> str:
             parts = [_fmt(c.command), _fmt(m.vehicle)]
             if c.id != f"{m.vehicle}_{t}_{c.command}":
                 parts.append(f"id={_fmt(c.id)}")
-            parts += [f"{k}={_fmt(v)}" for k, v in c.params.items()]
+            parts += [f"{_fmt_key(k)}={_fmt(v)}" for k, v in c.params.items()]
             parts += [f"after={_fmt(d)}" for d in c.conditions]
             rows.setdefault(t, []).append(" ".join(parts))
     width = len(str(max(rows))) if rows else 1
