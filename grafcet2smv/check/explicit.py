@@ -130,7 +130,8 @@ def build_graph(
             gr.pred.append(set())
         return index[st]
 
-    add(State(initial_situation(g)))
+    # "no previous event" reads every edge input as false: the same state as all-false inputs
+    add(State(initial_situation(g), None, tuple(sorted((n, False) for n in edges))))
     events = 0
     queue = deque([0])
     while queue:

@@ -45,7 +45,9 @@ def test_corpus(backend: str, case: Case) -> None:
         # an external backend may lack a capability; it must say so, never guess
         assert r.message, "UNSUPPORTED without a reason"
         return
-    assert r.status.value == case.expected, f"{case.formula}: {r.status.value} ({r.message}); {case.why}"
+    assert r.status.value == case.expected, (
+        f"{case.formula}: {r.status.value} ({r.message}); {case.why}"
+    )
     assert r.assumption == case.assumption
     if r.trace is not None:
         t = target(case.model)

@@ -191,7 +191,7 @@ def event_function(enc: Encoding, clock: Clock) -> tuple[Vector, Evolution]:
     bad = sink | evo.error | evo.unstable
     F: Vector = {}
     for v in enc.situation_bits:
-        F[v] = bdd.ite(bad, enc.var(v), evo.result[v])
+        F[v] = bdd.ite(bad, enc.var(v), evo.result.get(v, enc.var(v)))
     for bit, new in (
         (ERR_CONFLICT, evo.error),
         (ERR_RANGE, evo.range_first),
