@@ -40,7 +40,9 @@ def show(
     if lp is None:
         ids = [x.pattern.id for x in lib.patterns]
         close = difflib.get_close_matches(pattern_id, ids, n=1)
-        raise InputError(f"no pattern {pattern_id!r}" + (f" (did you mean {close[0]!r}?)" if close else ""))
+        raise InputError(
+            f"no pattern {pattern_id!r}" + (f" (did you mean {close[0]!r}?)" if close else "")
+        )
     p = lp.pattern
     sel = p.select.model_dump(exclude_defaults=True)
     lines = [
@@ -83,7 +85,9 @@ def lint(folder: Path = typer.Argument(None, metavar="[DIR]", help=LIBRARY_HELP)
 def test(
     folder: Path = typer.Argument(None, metavar="[DIR]", help=LIBRARY_HELP),
     pattern: list[str] = typer.Option([], "--pattern", help="Only these pattern ids (repeatable)."),
-    backend: str = typer.Option("embedded", "--backend", help="Model checker for the ctl patterns."),
+    backend: str = typer.Option(
+        "embedded", "--backend", help="Model checker for the ctl patterns."
+    ),
     engine: str = typer.Option("auto", "--engine", help="auto, static, mc or both."),
     cross_check: bool = typer.Option(False, "--cross-check", help="Run both engines and compare."),
 ) -> None:
@@ -94,10 +98,15 @@ def test(
 
     lib = load_library(folder)
     chosen = [lp for lp in lib.patterns if not pattern or lp.pattern.id in pattern]
-    outcomes = run_examples(lib, chosen, VerifyOptions(backend=backend, engine=engine, cross_check=cross_check))
+    outcomes = run_examples(
+        lib, chosen, VerifyOptions(backend=backend, engine=engine, cross_check=cross_check)
+    )
     for o in outcomes:
         where = f"{o.source}:{o.line}" if o.line else o.source
-        typer.echo(f"{'PASS' if o.passed else 'FAIL'}  {o.pattern}: {o.example}  ({o.detail})" + ("" if o.passed else f"  at {where}"))
+        typer.echo(
+            f"{'PASS' if o.passed else 'FAIL'}  {o.pattern}: {o.example}  ({o.detail})"
+            + ("" if o.passed else f"  at {where}")
+        )
     failed = sum(not o.passed for o in outcomes)
     typer.echo(f"{len(outcomes) - failed} passed, {failed} failed", err=True)
     raise typer.Exit(1 if failed else 0)

@@ -21,8 +21,14 @@ def _progress() -> tuple[AbstractContextManager[Any], Any]:
     from rich.console import Console
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
-    bar = Progress(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.completed}/{task.total}"),
-                   TimeElapsedColumn(), console=Console(stderr=True), transient=True)
+    bar = Progress(
+        TextColumn("{task.description}"),
+        BarColumn(),
+        TextColumn("{task.completed}/{task.total}"),
+        TimeElapsedColumn(),
+        console=Console(stderr=True),
+        transient=True,
+    )
     task = bar.add_task("model checking", total=None)
 
     def update(done: int, total: int, label: str) -> None:
@@ -32,15 +38,38 @@ def _progress() -> tuple[AbstractContextManager[Any], Any]:
 
 
 def verify(
-    plans: list[Path] = typer.Argument(..., metavar="PLAN...", help="Mission plans (JSON or timepoint listing)."),
-    prop: list[str] = typer.Option([], "--property", "-p", help="Pattern or instance id to check (repeatable; default: the library's default set)."),
-    library: Path = typer.Option(None, "--library", help="Property library folder (default: the shipped properties/)."),
-    backend: str = typer.Option("embedded", "--backend", help="Model checker for the ctl properties not decided statically."),
-    engine: str = typer.Option("auto", "--engine", help="auto (static where exact, model checking for the rest), static, mc or both."),
-    cross_check: bool = typer.Option(False, "--cross-check", help="Decide ctl properties with both engines and compare."),
-    assume: str = typer.Option(None, "--assume", help="Override the patterns' assumptions: commands-finish or none."),
-    fmt: str = typer.Option("text", "--format", "-f", help="Report format: text, json, sarif or junit."),
-    output: Path = typer.Option(None, "-o", "--output", help="Write the report here instead of stdout."),
+    plans: list[Path] = typer.Argument(
+        ..., metavar="PLAN...", help="Mission plans (JSON or timepoint listing)."
+    ),
+    prop: list[str] = typer.Option(
+        [],
+        "--property",
+        "-p",
+        help="Pattern or instance id to check (repeatable; default: the library's default set).",
+    ),
+    library: Path = typer.Option(
+        None, "--library", help="Property library folder (default: the shipped properties/)."
+    ),
+    backend: str = typer.Option(
+        "embedded", "--backend", help="Model checker for the ctl properties not decided statically."
+    ),
+    engine: str = typer.Option(
+        "auto",
+        "--engine",
+        help="auto (static where exact, model checking for the rest), static, mc or both.",
+    ),
+    cross_check: bool = typer.Option(
+        False, "--cross-check", help="Decide ctl properties with both engines and compare."
+    ),
+    assume: str = typer.Option(
+        None, "--assume", help="Override the patterns' assumptions: commands-finish or none."
+    ),
+    fmt: str = typer.Option(
+        "text", "--format", "-f", help="Report format: text, json, sarif or junit."
+    ),
+    output: Path = typer.Option(
+        None, "-o", "--output", help="Write the report here instead of stdout."
+    ),
     jobs: int = typer.Option(1, "--jobs", "-j", min=1, help="Model-checking processes per plan."),
     timeout: float = typer.Option(None, "--timeout", help="Seconds per model-checking call."),
 ) -> None:
@@ -58,8 +87,14 @@ def verify(
     if assume is not None and assume not in ASSUMPTIONS:
         raise InputError(f"--assume must be one of {', '.join(ASSUMPTIONS)}, not {assume!r}")
     opts = VerifyOptions(
-        library=str(library) if library else None, properties=tuple(prop), backend=backend, engine=engine,
-        cross_check=cross_check, assume=assume, timeout=timeout, jobs=jobs,
+        library=str(library) if library else None,
+        properties=tuple(prop),
+        backend=backend,
+        engine=engine,
+        cross_check=cross_check,
+        assume=assume,
+        timeout=timeout,
+        jobs=jobs,
     )
     from ..library.load import load_library
 

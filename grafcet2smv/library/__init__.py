@@ -7,7 +7,15 @@ from ..transform.plan_to_grafcet import PlanGrafcet
 from .instantiate import Instance, instantiate
 from .load import Library, LoadedPattern, Vocabulary, load_library
 
-__all__ = ["Instance", "Library", "LoadedPattern", "Vocabulary", "default_queries", "instantiate", "load_library"]
+__all__ = [
+    "Instance",
+    "Library",
+    "LoadedPattern",
+    "Vocabulary",
+    "default_queries",
+    "instantiate",
+    "load_library",
+]
 
 
 def default_queries(pg: PlanGrafcet, library: Library | None = None) -> list[Query]:

@@ -92,16 +92,22 @@ def instance_id(pattern_id: str, key: tuple[str, ...]) -> str:
     return f"{pattern_id}[{','.join(key)}]" if key else pattern_id
 
 
-def render(env: SandboxedEnvironment, lp: LoadedPattern, field: str, template: str, ctx: dict[str, object]) -> str:
+def render(
+    env: SandboxedEnvironment, lp: LoadedPattern, field: str, template: str, ctx: dict[str, object]
+) -> str:
     """Return a template of a pattern rendered, or raise an InputError at its line in the pattern file."""
     try:
         return " ".join(env.from_string(template).render(**ctx).split())
     except TemplateError as exc:
         line = lp.line_of([field])
-        raise InputError(f"{field}: template error: {exc}", source=str(lp.path), line=line) from None
+        raise InputError(
+            f"{field}: template error: {exc}", source=str(lp.path), line=line
+        ) from None
 
 
-def instantiate_pattern(lp: LoadedPattern, library: Library, pg: PlanGrafcet, env: SandboxedEnvironment | None = None) -> list[Instance]:
+def instantiate_pattern(
+    lp: LoadedPattern, library: Library, pg: PlanGrafcet, env: SandboxedEnvironment | None = None
+) -> list[Instance]:
     """Return the instances of one pattern for a plan."""
     env = env or environment(library.folder)
     p = lp.pattern
@@ -119,14 +125,22 @@ def instantiate_pattern(lp: LoadedPattern, library: Library, pg: PlanGrafcet, en
             resolved = resolve(parsed, pg.grafcet, pg.trace)
         except FormulaError as exc:
             raise InputError(
-                f"formula of {iid} ({text!r}): {exc.message}", source=str(lp.path), line=lp.line_of(["formula"])
+                f"formula of {iid} ({text!r}): {exc.message}",
+                source=str(lp.path),
+                line=lp.line_of(["formula"]),
             ) from None
         out.append(Instance(iid, lp, title, b, text, parsed, resolved))
     return out
 
 
-def instantiate(library: Library, pg: PlanGrafcet, selected: Iterable[LoadedPattern] | None = None) -> list[Instance]:
+def instantiate(
+    library: Library, pg: PlanGrafcet, selected: Iterable[LoadedPattern] | None = None
+) -> list[Instance]:
     """Return the instances of the selected patterns (default: the library's default set) for a plan."""
     env = environment(library.folder)
-    chosen = list(selected) if selected is not None else [lp for lp in library.patterns if lp.pattern.default]
+    chosen = (
+        list(selected)
+        if selected is not None
+        else [lp for lp in library.patterns if lp.pattern.default]
+    )
     return [i for lp in chosen for i in instantiate_pattern(lp, library, pg, env)]

@@ -16,7 +16,15 @@ from ..errors import InputError
 from ..resources import asset_dir
 from .examples import load_example
 from .instantiate import environment, instantiate_pattern, render
-from .load import VOCABULARY_FILE, Library, LoadedPattern, Vocabulary, load_pattern, load_vocabulary, pattern_files
+from .load import (
+    VOCABULARY_FILE,
+    Library,
+    LoadedPattern,
+    Vocabulary,
+    load_pattern,
+    load_vocabulary,
+    pattern_files,
+)
 
 AWKWARD = "x; y"  # an id that only survives when quoted
 
@@ -30,22 +38,31 @@ class LintIssue:
     message: str
 
     def __str__(self) -> str:
-        return f"{self.source}:{self.line}: {self.message}" if self.line else f"{self.source}: {self.message}"
+        return (
+            f"{self.source}:{self.line}: {self.message}"
+            if self.line
+            else f"{self.source}: {self.message}"
+        )
 
 
 def _issue(exc: InputError, fallback: str) -> LintIssue:
-    return LintIssue(exc.source or fallback, exc.line, exc.message if not exc.path else f"{exc.path}: {exc.message}")
+    return LintIssue(
+        exc.source or fallback,
+        exc.line,
+        exc.message if not exc.path else f"{exc.path}: {exc.message}",
+    )
 
 
 def _synthetic(scope: str) -> dict[str, object]:
     a, b = AWKWARD, AWKWARD + "2"
-    return {
+    contexts: dict[str, dict[str, object]] = {
         "plan": {"vehicles": [a, b], "commands": [a, b], "conditions": [a]},
         "mission": {"v": a, "commands": [a, b], "first": a, "last": b},
         "command": {"c": a, "v": a},
         "condition": {"c": a, "var": a + "Done", "waiters": [b], "v": a},
         "pair": {"a": a, "b": b, "va": a, "vb": b},
-    }[scope]
+    }
+    return contexts[scope]
 
 
 def lint_pattern(lp: LoadedPattern, library: Library) -> list[LintIssue]:
@@ -53,7 +70,9 @@ def lint_pattern(lp: LoadedPattern, library: Library) -> list[LintIssue]:
     p, src = lp.pattern, str(lp.path)
     issues: list[LintIssue] = []
     cats = set(library.vocabulary.categories)
-    used: list[tuple[list[str | int], str]] = [(["select", "category"], c) for c in p.select.category]
+    used: list[tuple[list[str | int], str]] = [
+        (["select", "category"], c) for c in p.select.category
+    ]
     for side, f in (("first", p.select.first), ("second", p.select.second)):
         if f is not None:
             used += [(["select", side, "category"], c) for c in f.category]
@@ -63,7 +82,11 @@ def lint_pattern(lp: LoadedPattern, library: Library) -> list[LintIssue]:
     for where, c in used:
         if c not in cats:
             issues.append(
-                LintIssue(src, lp.line_of(where), f"unknown category {c!r}; the vocabulary has {', '.join(sorted(cats))}")
+                LintIssue(
+                    src,
+                    lp.line_of(where),
+                    f"unknown category {c!r}; the vocabulary has {', '.join(sorted(cats))}",
+                )
             )
     env = environment(library.folder)
     ctx = {**_synthetic(p.select.scope), "plan_name": "lint"}
@@ -74,23 +97,47 @@ def lint_pattern(lp: LoadedPattern, library: Library) -> list[LintIssue]:
             try:
                 parse_ctl(text)
             except InputError as exc:
-                issues.append(LintIssue(src, lp.line_of(["formula"]), f"formula {text!r} does not parse: {exc.message}"))
+                issues.append(
+                    LintIssue(
+                        src,
+                        lp.line_of(["formula"]),
+                        f"formula {text!r} does not parse: {exc.message}",
+                    )
+                )
     except InputError as exc:
         issues.append(_issue(exc, src))
     if not p.examples:
-        issues.append(LintIssue(src, lp.line_of(["id"]), "no examples: add at least one example plan with its expected verdict"))
+        issues.append(
+            LintIssue(
+                src,
+                lp.line_of(["id"]),
+                "no examples: add at least one example plan with its expected verdict",
+            )
+        )
     for i in range(len(p.examples)):
         try:
             ex = load_example(lp, i)
             inst = instantiate_pattern(lp, library, ex.grafcet, env)
             if not inst:
-                issues.append(LintIssue(src, lp.line_of(["examples", i]), f"example {p.examples[i].name!r}: the selector selects nothing in it"))
+                issues.append(
+                    LintIssue(
+                        src,
+                        lp.line_of(["examples", i]),
+                        f"example {p.examples[i].name!r}: the selector selects nothing in it",
+                    )
+                )
             expect = p.examples[i].expect
             if isinstance(expect, dict):
                 ids = {x.id for x in inst}
                 for k in expect:
                     if k not in ids:
-                        issues.append(LintIssue(src, lp.line_of(["examples", i, "expect", k]), f"example {p.examples[i].name!r}: no instance {k!r} (instances: {', '.join(sorted(ids))})"))
+                        issues.append(
+                            LintIssue(
+                                src,
+                                lp.line_of(["examples", i, "expect", k]),
+                                f"example {p.examples[i].name!r}: no instance {k!r} (instances: {', '.join(sorted(ids))})",
+                            )
+                        )
         except InputError as exc:
             issues.append(_issue(exc, src))
     return issues
@@ -117,7 +164,13 @@ def lint_library(folder: Path | None = None) -> tuple[int, list[LintIssue]]:
             issues.append(_issue(exc, str(f)))
             continue
         if lp.pattern.id in seen:
-            issues.append(LintIssue(str(f), lp.line_of(["id"]), f"pattern id {lp.pattern.id!r} is already used by {seen[lp.pattern.id]}"))
+            issues.append(
+                LintIssue(
+                    str(f),
+                    lp.line_of(["id"]),
+                    f"pattern id {lp.pattern.id!r} is already used by {seen[lp.pattern.id]}",
+                )
+            )
             continue
         seen[lp.pattern.id] = str(f)
         loaded.append(lp)

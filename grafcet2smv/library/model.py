@@ -51,12 +51,18 @@ class Selector(_Frozen):
             if self.first is None or self.second is None:
                 raise ValueError("a pair selector needs 'first' and 'second'")
             if self.category or self.command:
-                raise ValueError("a pair selector filters with 'first' and 'second', not 'category'/'command'")
+                raise ValueError(
+                    "a pair selector filters with 'first' and 'second', not 'category'/'command'"
+                )
         else:
             if self.first is not None or self.second is not None or self.relation:
-                raise ValueError(f"'first', 'second' and 'relation' are for scope 'pair', not {self.scope!r}")
+                raise ValueError(
+                    f"'first', 'second' and 'relation' are for scope 'pair', not {self.scope!r}"
+                )
             if self.scope != "command" and (self.category or self.command):
-                raise ValueError(f"'category' and 'command' filter scope 'command', not {self.scope!r}")
+                raise ValueError(
+                    f"'category' and 'command' filter scope 'command', not {self.scope!r}"
+                )
         return self
 
 

@@ -63,8 +63,14 @@ def bindings(sel: Selector, plan: Plan, vocab: Vocabulary) -> list[Binding]:
     vehicle_of = {c.id: m.vehicle for m in plan.missions for c in m.commands}
     if sel.scope == "plan":
         vehicles = tuple(m.vehicle for m in plan.missions)
-        awaited = sorted({d for c in plan.commands.values() for d in c.conditions}, key=list(plan.commands).index)
-        ctx: dict[str, object] = {"vehicles": list(vehicles), "commands": list(plan.commands), "conditions": awaited}
+        awaited = sorted(
+            {d for c in plan.commands.values() for d in c.conditions}, key=list(plan.commands).index
+        )
+        ctx: dict[str, object] = {
+            "vehicles": list(vehicles),
+            "commands": list(plan.commands),
+            "conditions": awaited,
+        }
         return [Binding((), (), vehicles, ctx)]
     if sel.scope == "mission":
         out = []

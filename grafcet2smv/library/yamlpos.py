@@ -24,7 +24,11 @@ def _locate(root: yaml.Node | None, path: Sequence[str | int]) -> tuple[int, int
                     break
             else:
                 return best
-        elif isinstance(node, yaml.SequenceNode) and isinstance(part, int) and 0 <= part < len(node.value):
+        elif (
+            isinstance(node, yaml.SequenceNode)
+            and isinstance(part, int)
+            and 0 <= part < len(node.value)
+        ):
             node = node.value[part]
             best = (node.start_mark.line + 1, node.start_mark.column + 1)
         else:
@@ -42,7 +46,9 @@ def load_yaml(text: str, source: str) -> tuple[Any, Locator]:
         problem = getattr(exc, "problem", None) or str(exc)
         line = mark.line + 1 if mark is not None else None
         column = mark.column + 1 if mark is not None else None
-        raise InputError(f"malformed YAML: {problem}", source=source, line=line, column=column) from None
+        raise InputError(
+            f"malformed YAML: {problem}", source=source, line=line, column=column
+        ) from None
 
     def locator(path: Sequence[str | int]) -> tuple[int, int] | None:
         return _locate(root, path)

@@ -53,7 +53,10 @@ def report_data(reports: Sequence[PlanReport]) -> dict[str, object]:
                 "exit_code": r.exit_code,
                 "time_s": round(r.time_s, 6),
                 "warnings": list(r.warnings),
-                "findings": [{"kind": f.kind, "message": f.message, "commands": list(f.commands)} for f in r.findings],
+                "findings": [
+                    {"kind": f.kind, "message": f.message, "commands": list(f.commands)}
+                    for f in r.findings
+                ],
                 "properties": [
                     {
                         "id": o.id,

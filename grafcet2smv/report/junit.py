@@ -22,20 +22,40 @@ def render_junit(reports: Sequence[PlanReport]) -> str:
         fails = sum(o.status == Status.VIOLATED for o in rep.outcomes)
         errs = sum(o.status not in (Status.HOLDS, Status.VIOLATED) for o in rep.outcomes)
         suite = ET.SubElement(
-            root, "testsuite", name=rep.path, tests=str(len(rep.outcomes)), failures=str(fails), errors=str(errs),
-            skipped="0", time=f"{rep.time_s:.6f}",
+            root,
+            "testsuite",
+            name=rep.path,
+            tests=str(len(rep.outcomes)),
+            failures=str(fails),
+            errors=str(errs),
+            skipped="0",
+            time=f"{rep.time_s:.6f}",
         )
         props = ET.SubElement(suite, "properties")
         ET.SubElement(props, "property", name="plan", value=rep.name)
         for o in rep.outcomes:
             case = ET.SubElement(
-                suite, "testcase", classname=f"{rep.name}.{o.rule}", name=o.id, time=f"{o.result.time_s:.6f}",
+                suite,
+                "testcase",
+                classname=f"{rep.name}.{o.rule}",
+                name=o.id,
+                time=f"{o.result.time_s:.6f}",
             )
             body = "\n".join([o.formula, o.result.message, *o.explanation]).strip()
             if o.status == Status.VIOLATED:
-                ET.SubElement(case, "failure", message=f"{o.title}: {o.result.message or 'violated'}", type="VIOLATED").text = body
+                ET.SubElement(
+                    case,
+                    "failure",
+                    message=f"{o.title}: {o.result.message or 'violated'}",
+                    type="VIOLATED",
+                ).text = body
             elif o.status != Status.HOLDS:
-                ET.SubElement(case, "error", message=f"{o.status.value}: {o.result.message}", type=o.status.value).text = body
+                ET.SubElement(
+                    case,
+                    "error",
+                    message=f"{o.status.value}: {o.result.message}",
+                    type=o.status.value,
+                ).text = body
             else:
                 ET.SubElement(case, "system-out").text = f"{o.engine}: {o.result.message}"
         tests += len(rep.outcomes)

@@ -52,11 +52,23 @@ def _result(o: Outcome, report: PlanReport, rule_index: int) -> dict[str, object
         "message": {"text": text},
         "locations": [{"physicalLocation": physical}],
         "partialFingerprints": {"propertyInstance": o.id},
-        "properties": {"instance": o.id, "status": o.status.value, "engine": o.engine, "formula": o.formula},
+        "properties": {
+            "instance": o.id,
+            "status": o.status.value,
+            "engine": o.engine,
+            "formula": o.formula,
+        },
     }
     if o.commands:
         res["relatedLocations"] = [
-            {"id": i, "message": {"text": c}, "physicalLocation": {"artifactLocation": {"uri": report.path}, "region": {"startLine": report.command_lines[c]}}}
+            {
+                "id": i,
+                "message": {"text": c},
+                "physicalLocation": {
+                    "artifactLocation": {"uri": report.path},
+                    "region": {"startLine": report.command_lines[c]},
+                },
+            }
             for i, c in enumerate(o.commands)
             if c in report.command_lines
         ]

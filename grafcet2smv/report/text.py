@@ -22,7 +22,9 @@ def render_text(reports: Sequence[PlanReport]) -> str:
         width = max((len(o.status.value) for o in r.outcomes), default=5)
         for o in r.outcomes:
             about = f" [{', '.join(o.commands)}]" if 0 < len(o.commands) <= 3 else ""
-            out.append(f"  {o.status.value:<{width}}  {o.title}{about}  ({o.engine}, {_time(o.result.time_s)})")
+            out.append(
+                f"  {o.status.value:<{width}}  {o.title}{about}  ({o.engine}, {_time(o.result.time_s)})"
+            )
         for f in r.findings:
             out.append(f"  {f.kind}: {f.message}")
         bad = [o for o in r.outcomes if o.status != Status.HOLDS]
@@ -44,5 +46,11 @@ def render_text(reports: Sequence[PlanReport]) -> str:
         out.append(f"  {summary or 'no properties'} ({_time(r.time_s)})")
         out.append("")
     code = exit_code(list(reports))
-    out.append({0: "all properties hold", 1: "some properties are violated", 3: "some verdicts are inconclusive"}[code])
+    out.append(
+        {
+            0: "all properties hold",
+            1: "some properties are violated",
+            3: "some verdicts are inconclusive",
+        }[code]
+    )
     return "\n".join(out) + "\n"

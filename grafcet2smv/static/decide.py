@@ -84,8 +84,16 @@ class Decider:
         self.pg = pg
         self.hb = hb
 
-    def _trace(self, target: dict[int, int], kind: str, then: dict[int, int] | None = None, loop: str | None = None) -> Trace | None:
-        cells = (sum(target.values()) + sum((then or {}).values()) + 3) * (len(self.pg.grafcet.inputs) + len(self.hb.commands))
+    def _trace(
+        self,
+        target: dict[int, int],
+        kind: str,
+        then: dict[int, int] | None = None,
+        loop: str | None = None,
+    ) -> Trace | None:
+        cells = (sum(target.values()) + sum((then or {}).values()) + 3) * (
+            len(self.pg.grafcet.inputs) + len(self.hb.commands)
+        )
         if cells > MAX_TRACE_CELLS:
             return None
         return trace_to(self.hb, self.pg, target, kind=kind, then=then, loop=loop)
@@ -98,16 +106,31 @@ class Decider:
             return None
         status, message, trace = out
         return Result(
-            iid, s.to_text(f), status, BACKEND, assumption, time.perf_counter() - t0, trace=trace, message=message
+            iid,
+            s.to_text(f),
+            status,
+            BACKEND,
+            assumption,
+            time.perf_counter() - t0,
+            trace=trace,
+            message=message,
         )
 
     def _decide(self, f: s.Formula, assumption: str) -> tuple[Status, str, Trace | None] | None:
         hb = self.hb
         fair = assumption == COMMANDS_FINISH
-        if isinstance(f, s.AG) and isinstance(f.arg, s.Not) and isinstance(f.arg.arg, s.Name | s.Flag):
+        if (
+            isinstance(f, s.AG)
+            and isinstance(f.arg, s.Not)
+            and isinstance(f.arg.arg, s.Name | s.Flag)
+        ):
             name = f.arg.arg.name if isinstance(f.arg.arg, s.Name) else f.arg.arg.kind
             if name in ("error", "conflict", "unstable"):
-                return Status.HOLDS, "a plan GRAFCET has no conflicting stored actions and no transient cycle", None
+                return (
+                    Status.HOLDS,
+                    "a plan GRAFCET has no conflicting stored actions and no transient cycle",
+                    None,
+                )
         # AG !(active(a) & active(b)) / EF (active(a) & active(b))
         pair = None
         if isinstance(f, s.AG) and isinstance(f.arg, s.Not) and isinstance(f.arg.arg, s.And):
@@ -119,7 +142,10 @@ class Decider:
             if a is not None and b is not None:
                 overlap = hb.may_overlap(a, b)
                 if overlap:
-                    tr = self._trace(hb.closure([hb.start(a), hb.start(b)]), "counterexample" if universal else "witness")
+                    tr = self._trace(
+                        hb.closure([hb.start(a), hb.start(b)]),
+                        "counterexample" if universal else "witness",
+                    )
                     msg = f"{a} and {b} can be active at once: neither must finish before the other starts"
                 else:
                     tr = None
@@ -139,8 +165,16 @@ class Decider:
             if pts is not None:
                 dead = [x for x in pts if not hb.is_live(x)]
                 if dead:
-                    return Status.VIOLATED, _blocked(hb, dead), self._trace(everything_live(hb), "counterexample")
-                return Status.HOLDS, "no circular wait: from every situation every command can still finish", None
+                    return (
+                        Status.VIOLATED,
+                        _blocked(hb, dead),
+                        self._trace(everything_live(hb), "counterexample"),
+                    )
+                return (
+                    Status.HOLDS,
+                    "no circular wait: from every situation every command can still finish",
+                    None,
+                )
         if isinstance(f, s.AF):
             pts = _points(f.arg, hb, self.pg)
             if pts is not None and pts:
@@ -153,11 +187,17 @@ class Decider:
                 a, form = prem
                 first = hb.end(a) if form == "done" else hb.start(a)
                 if not hb.is_live(first):
-                    return Status.HOLDS, f"{a} never {'finishes' if form == 'done' else 'starts'} (vacuous)", None
+                    return (
+                        Status.HOLDS,
+                        f"{a} never {'finishes' if form == 'done' else 'starts'} (vacuous)",
+                        None,
+                    )
                 return self._eventually(pts, fair, (a, first))
         return None
 
-    def _eventually(self, pts: list[int], fair: bool, after: tuple[str, int] | None) -> tuple[Status, str, Trace | None]:
+    def _eventually(
+        self, pts: list[int], fair: bool, after: tuple[str, int] | None
+    ) -> tuple[Status, str, Trace | None]:
         hb = self.hb
         start = hb.closure([after[1]]) if after else {}
         if fair:
@@ -166,7 +206,7 @@ class Decider:
                 tr = self._trace(start, "counterexample", then=everything_live(hb), loop="all-true")
                 return Status.VIOLATED, _blocked(hb, dead), tr
             return Status.HOLDS, "every command finishes, so every point after it is reached", None
-        reached = set()
+        reached: set[int] = set()
         for m, k in start.items():
             reached.update(range(hb.offset[m], hb.offset[m] + k))
         missing = [x for x in pts if x not in reached]
@@ -184,7 +224,7 @@ class Decider:
         hb = self.hb
         if hb.where[a][0] == hb.where[b][0]:
             return f"{a} and {b} are in one mission"
-        for x, y in ((a, b), (b, a)):
+        for x in (a, b):
             if not hb.is_live(hb.start(x)):
                 return f"{x} never starts"
         for x, y in ((a, b), (b, a)):

@@ -88,9 +88,13 @@ class HappensBefore:
         cmds = self.commands[m]
         if k == 1:
             return f"{cmds[0]} starts"
-        return f"{cmds[k - 2]} finishes" + (f" ({self.vehicles[m]}'s mission ends)" if k > len(cmds) else "")
+        return f"{cmds[k - 2]} finishes" + (
+            f" ({self.vehicles[m]}'s mission ends)" if k > len(cmds) else ""
+        )
 
-    def ancestors(self, targets: Iterable[int], stop: tuple[int, int] | None = None) -> dict[int, int]:
+    def ancestors(
+        self, targets: Iterable[int], stop: tuple[int, int] | None = None
+    ) -> dict[int, int]:
         """Return, per mission, the highest k with P(m, k) preceding-or-equal some target.
 
         With ``stop=(m, k)`` the search ends as soon as P(m, k) is found.
@@ -129,7 +133,7 @@ class HappensBefore:
     def closure(self, targets: Iterable[int]) -> dict[int, int]:
         """Return the least reachable state (positions per mission) in which every target point has happened."""
         reach = self.ancestors(targets)
-        done = set()
+        done: set[int] = set()
         for m, k in reach.items():
             done.update(range(self.offset[m], self.offset[m] + k))
         for m in range(len(self.commands)):  # urgency: P(m, 1) happens once its conditions have
@@ -192,8 +196,8 @@ def build(plan: Plan) -> HappensBefore:
     for m, cmds in enumerate(commands):
         offset.append(total)
         mission_of_node.extend([m] * (len(cmds) + 1))
-        for k, c in enumerate(cmds, start=1):
-            where[c] = (m, k)
+        for k, cid in enumerate(cmds, start=1):
+            where[cid] = (m, k)
         total += len(cmds) + 1
     cpred: list[list[int]] = [[] for _ in range(total)]
     csucc: list[list[int]] = [[] for _ in range(total)]

@@ -35,7 +35,12 @@ def dfs(g: Grafcet, start: str) -> Iterator[str]:
 
 
 def check_structure(
-    check: StructuralCheck, pg: PlanGrafcet, vocab: Vocabulary, *, vehicle: str | None = None, command: str | None = None
+    check: StructuralCheck,
+    pg: PlanGrafcet,
+    vocab: Vocabulary,
+    *,
+    vehicle: str | None = None,
+    command: str | None = None,
 ) -> tuple[bool, str, tuple[str, ...]]:
     """Return (holds, explanation, commands it is about) for one structural check."""
     g, tr = pg.grafcet, pg.trace
@@ -56,20 +61,36 @@ def check_structure(
             firsts = [s for s in _next_steps(g, init) if s in cmd_of]
             bad = [s for s in firsts if category(s) != check.category]
             if bad or not firsts:
-                return False, f"the first command is {name(bad[0]) if bad else 'missing'}, not a {check.category} command", tuple(cmd_of[s] for s in bad)
+                return (
+                    False,
+                    f"the first command is {name(bad[0]) if bad else 'missing'}, not a {check.category} command",
+                    tuple(cmd_of[s] for s in bad),
+                )
             return True, f"begins with {name(firsts[0])}", tuple(cmd_of[s] for s in firsts)
         reached = [s for s in dfs(g, init) if s in cmd_of]
         if check.name == "last-command":
             lasts = [s for s in reached if any(not t.post for t in g.downstream(s))]
             bad = [s for s in lasts if category(s) != check.category]
             if bad or not lasts:
-                return False, f"the last command is {name(bad[0]) if bad else 'missing'}, not a {check.category} command", tuple(cmd_of[s] for s in bad)
+                return (
+                    False,
+                    f"the last command is {name(bad[0]) if bad else 'missing'}, not a {check.category} command",
+                    tuple(cmd_of[s] for s in bad),
+                )
             return True, f"ends with {name(lasts[0])}", tuple(cmd_of[s] for s in lasts)
         cats = {category(s) for s in reached}
         missing = [c for c in check.categories if c not in cats]
         if missing:
-            return False, f"no {' and no '.join(missing)} command in the mission", (cmd_of[reached[0]],) if reached else ()
-        return True, f"has {', '.join(check.categories)} commands", (cmd_of[reached[0]],) if reached else ()
+            return (
+                False,
+                f"no {' and no '.join(missing)} command in the mission",
+                (cmd_of[reached[0]],) if reached else (),
+            )
+        return (
+            True,
+            f"has {', '.join(check.categories)} commands",
+            (cmd_of[reached[0]],) if reached else (),
+        )
     assert command is not None
     start = tr.command_step[command]
     obj = pg.plan.commands[command].object

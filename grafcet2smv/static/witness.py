@@ -15,7 +15,9 @@ from ..transform.plan_to_grafcet import PlanGrafcet
 from .happens_before import HappensBefore
 
 
-def _state(hb: HappensBefore, pg: PlanGrafcet, pos: list[int], true_inputs: frozenset[str], first: bool) -> TraceState:
+def _state(
+    hb: HappensBefore, pg: PlanGrafcet, pos: list[int], true_inputs: frozenset[str], first: bool
+) -> TraceState:
     active = []
     for m, veh in enumerate(hb.vehicles):
         steps = pg.trace.mission_steps[veh]
@@ -33,7 +35,9 @@ def _state(hb: HappensBefore, pg: PlanGrafcet, pos: list[int], true_inputs: froz
 def _forced(hb: HappensBefore, pos: list[int], candidates: range | tuple[int, ...]) -> None:
     """Start the missions among ``candidates`` whose first command's conditions have all finished."""
     for m in candidates:
-        if pos[m] == 0 and all(pos[hb.mission_of_node[p]] >= hb.k_of(p) for p in hb.cpred[hb.offset[m]]):
+        if pos[m] == 0 and all(
+            pos[hb.mission_of_node[p]] >= hb.k_of(p) for p in hb.cpred[hb.offset[m]]
+        ):
             pos[m] = 1
 
 

@@ -20,7 +20,9 @@ def _where(pg: PlanGrafcet, state: TraceState) -> dict[str, str]:
         wait = ""
         if nxt is not None:
             cmd = tr.steps[nxt].command or ""
-            missing = [d for d in tr.waits.get(cmd, ()) if not values.get(tr.condition_var[d], False)]
+            missing = [
+                d for d in tr.waits.get(cmd, ()) if not values.get(tr.condition_var[d], False)
+            ]
             if missing:
                 wait = f" (then {cmd} waits for {', '.join(missing)})"
         out[veh] = ("initial step" if origin.command is None else origin.command) + wait

@@ -78,7 +78,9 @@ class PlanReport:
     rules: tuple[Rule, ...]
     findings: tuple[Finding, ...] = ()
     warnings: tuple[str, ...] = ()
-    command_lines: dict[str, int] = field(default_factory=dict)  # command id -> line in the plan file
+    command_lines: dict[str, int] = field(
+        default_factory=dict
+    )  # command id -> line in the plan file
     time_s: float = 0.0
 
     @property

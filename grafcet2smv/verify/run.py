@@ -31,13 +31,21 @@ from .model import ENGINES, Finding, Outcome, PlanReport, Rule, VerifyOptions
 Progress = Callable[[int, int, str], None]
 
 
-def _select(library: Library, wanted: Sequence[str], instances_of: Callable[[list[LoadedPattern]], list[Instance]]) -> list[Instance]:
+def _select(
+    library: Library,
+    wanted: Sequence[str],
+    instances_of: Callable[[list[LoadedPattern]], list[Instance]],
+) -> list[Instance]:
     if not wanted:
         return instances_of([lp for lp in library.patterns if lp.pattern.default])
     ids = {lp.pattern.id for lp in library.patterns}
     by_pattern = [w for w in wanted if w in ids]
     rest = [w for w in wanted if w not in ids]
-    chosen = [lp for lp in library.patterns if lp.pattern.id in by_pattern or any(w.startswith(lp.pattern.id + "[") for w in rest)]
+    chosen = [
+        lp
+        for lp in library.patterns
+        if lp.pattern.id in by_pattern or any(w.startswith(lp.pattern.id + "[") for w in rest)
+    ]
     instances = instances_of(chosen)
     known = {i.id for i in instances}
     for w in rest:
@@ -50,7 +58,15 @@ def _select(library: Library, wanted: Sequence[str], instances_of: Callable[[lis
 
 def _rule(lp: LoadedPattern) -> Rule:
     p = lp.pattern
-    return Rule(p.id, p.title, " ".join(p.description.split()), " ".join(p.rationale.split()), p.severity, p.kind, str(lp.path))
+    return Rule(
+        p.id,
+        p.title,
+        " ".join(p.description.split()),
+        " ".join(p.rationale.split()),
+        p.severity,
+        p.kind,
+        str(lp.path),
+    )
 
 
 def _unknown_commands(lp: LoadedPlan, library: Library) -> list[str]:
@@ -74,20 +90,58 @@ def _deadlock(iid: str, hb: HappensBefore, pg: PlanGrafcet) -> tuple[Result, lis
     t0 = time.perf_counter()
     cycles = hb.cycles()
     if not cycles:
-        return Result(iid, "", Status.HOLDS, "static", "none", time.perf_counter() - t0, message="the happens-before graph has no cycle"), []
+        return Result(
+            iid,
+            "",
+            Status.HOLDS,
+            "static",
+            "none",
+            time.perf_counter() - t0,
+            message="the happens-before graph has no cycle",
+        ), []
     findings = [
-        Finding("deadlock", "circular wait: " + describe_cycle(c, hb), tuple(dict.fromkeys(x for w in c for x in (w.waiter, w.awaited))))
+        Finding(
+            "deadlock",
+            "circular wait: " + describe_cycle(c, hb),
+            tuple(dict.fromkeys(x for w in c for x in (w.waiter, w.awaited))),
+        )
         for c in cycles
     ]
-    never = [c for m, cmds in enumerate(hb.commands) for k, c in enumerate(cmds, 1) if not hb.is_live(hb.node(m, k))]
+    never = [
+        c
+        for m, cmds in enumerate(hb.commands)
+        for k, c in enumerate(cmds, 1)
+        if not hb.is_live(hb.node(m, k))
+    ]
     if never:
-        findings.append(Finding("never-starts", "never start: " + ", ".join(never[:20]) + (" …" if len(never) > 20 else ""), tuple(never)))
-    trace = trace_to(hb, pg, everything_live(hb), kind="counterexample", loop="all-true") if hb.size < 20000 else None
+        findings.append(
+            Finding(
+                "never-starts",
+                "never start: " + ", ".join(never[:20]) + (" …" if len(never) > 20 else ""),
+                tuple(never),
+            )
+        )
+    trace = (
+        trace_to(hb, pg, everything_live(hb), kind="counterexample", loop="all-true")
+        if hb.size < 20000
+        else None
+    )
     msg = " | ".join(f.message for f in findings if f.kind == "deadlock")
-    return Result(iid, "", Status.VIOLATED, "static", "commands-finish", time.perf_counter() - t0, trace=trace, message=msg), findings
+    return Result(
+        iid,
+        "",
+        Status.VIOLATED,
+        "static",
+        "commands-finish",
+        time.perf_counter() - t0,
+        trace=trace,
+        message=msg,
+    ), findings
 
 
-def _mc(backend: str, target: Target, queries: list[Query], assumption: str, timeout: float | None) -> list[Result]:
+def _mc(
+    backend: str, target: Target, queries: list[Query], assumption: str, timeout: float | None
+) -> list[Result]:
     """Return the model checker's results; a failing backend gives TOOL_ERROR results, never HOLDS."""
     try:
         checker = get_checker(backend)
@@ -95,13 +149,40 @@ def _mc(backend: str, target: Target, queries: list[Query], assumption: str, tim
     except InputError:
         raise
     except Exception as exc:  # a backend that crashes is a tool error, reported per property
-        return [Result(q.id, q.text, Status.TOOL_ERROR, backend, assumption, message=f"{type(exc).__name__}: {exc}") for q in queries]
+        return [
+            Result(
+                q.id,
+                q.text,
+                Status.TOOL_ERROR,
+                backend,
+                assumption,
+                message=f"{type(exc).__name__}: {exc}",
+            )
+            for q in queries
+        ]
     if len(results) != len(queries):
-        return [Result(q.id, q.text, Status.TOOL_ERROR, backend, assumption, message="backend returned a wrong number of results") for q in queries]
+        return [
+            Result(
+                q.id,
+                q.text,
+                Status.TOOL_ERROR,
+                backend,
+                assumption,
+                message="backend returned a wrong number of results",
+            )
+            for q in queries
+        ]
     return list(results)
 
 
-def _mc_parallel(backend: str, target: Target, queries: list[Query], assumption: str, timeout: float | None, jobs: int) -> list[Result]:
+def _mc_parallel(
+    backend: str,
+    target: Target,
+    queries: list[Query],
+    assumption: str,
+    timeout: float | None,
+    jobs: int,
+) -> list[Result]:
     if jobs <= 1 or len(queries) < 2:
         return _mc(backend, target, queries, assumption, timeout)
     from concurrent.futures import ProcessPoolExecutor
@@ -117,22 +198,37 @@ def _merge(static: Result, mc: Result) -> Result:
     """Return the cross-checked verdict: the model checker's, or TOOL_ERROR when the engines disagree."""
     if mc.status.conclusive and mc.status != static.status:
         return Result(
-            mc.property, mc.formula, Status.TOOL_ERROR, f"static+{mc.backend}", mc.assumption, static.time_s + mc.time_s,
+            mc.property,
+            mc.formula,
+            Status.TOOL_ERROR,
+            f"static+{mc.backend}",
+            mc.assumption,
+            static.time_s + mc.time_s,
             trace=mc.trace or static.trace,
             message=f"engines disagree: static analysis says {static.status.value}, {mc.backend} says {mc.status.value}",
         )
     if not mc.status.conclusive:
         return mc
     return Result(
-        mc.property, mc.formula, mc.status, f"static+{mc.backend}", mc.assumption, static.time_s + mc.time_s,
-        mc.states, mc.trace or static.trace, mc.message or static.message,
+        mc.property,
+        mc.formula,
+        mc.status,
+        f"static+{mc.backend}",
+        mc.assumption,
+        static.time_s + mc.time_s,
+        mc.states,
+        mc.trace or static.trace,
+        mc.message or static.message,
     )
 
 
 def load_for_verify(path: str | Path) -> tuple[LoadedPlan, PlanGrafcet]:
     """Return a plan and its GRAFCET, refusing bare GRAFCET models (the library is about plans)."""
     if str(path).endswith(".grafcet.json"):
-        raise InputError("verify checks mission plans; for a bare GRAFCET model use 'grafcet2smv check'", source=str(path))
+        raise InputError(
+            "verify checks mission plans; for a bare GRAFCET model use 'grafcet2smv check'",
+            source=str(path),
+        )
     lp = load_plan(path)
     return lp, plan_to_grafcet(lp.plan)
 
@@ -151,7 +247,8 @@ def verify_plan(
     lp, pg = load_for_verify(plan) if isinstance(plan, str | Path) else plan
     lib = library or load_library(Path(opts.library) if opts.library else None)
     warnings = [
-        (f"{lp.source}:{w.line}: " if w.line else f"{lp.source}: ") + f"{w.path}: {w.message}" for w in lp.warnings
+        (f"{lp.source}:{w.line}: " if w.line else f"{lp.source}: ") + f"{w.path}: {w.message}"
+        for w in lp.warnings
     ] + _unknown_commands(lp, lib)
     instances = _select(lib, opts.properties, lambda chosen: instantiate(lib, pg, chosen))
     hb = build(pg.plan)
@@ -170,11 +267,21 @@ def verify_plan(
             t1 = time.perf_counter()
             b = inst.binding
             ok, why, cmds = check_structure(
-                p.check, pg, lib.vocabulary,
+                p.check,
+                pg,
+                lib.vocabulary,
                 vehicle=b.vehicles[0] if p.select.scope == "mission" else None,
                 command=b.commands[0] if p.select.scope == "command" else None,
             )
-            results[inst.id] = Result(inst.id, p.check.name, Status.HOLDS if ok else Status.VIOLATED, "structural", "none", time.perf_counter() - t1, message=why)
+            results[inst.id] = Result(
+                inst.id,
+                p.check.name,
+                Status.HOLDS if ok else Status.VIOLATED,
+                "structural",
+                "none",
+                time.perf_counter() - t1,
+                message=why,
+            )
             engines[inst.id] = "structural"
             focus[inst.id] = cmds or b.commands[:1]
             continue
@@ -188,7 +295,11 @@ def verify_plan(
         static = decider.decide(inst.id, inst.parsed, assumption) if engine != "mc" else None
         if engine == "static":
             results[inst.id] = static or Result(
-                inst.id, inst.text or "", Status.UNSUPPORTED, "static", assumption,
+                inst.id,
+                inst.text or "",
+                Status.UNSUPPORTED,
+                "static",
+                assumption,
                 message="the static analysis does not decide this formula exactly; use --engine mc or auto",
             )
             engines[inst.id] = "static"
@@ -203,10 +314,16 @@ def verify_plan(
         queries = [Query(i.id, i.formula, i.text or "") for i, _ in items if i.formula is not None]
         if progress:
             progress(done, total, f"model checking {len(queries)} properties ({assumption})")
-        mc_results = _mc_parallel(opts.backend, target, queries, assumption, opts.timeout, opts.jobs)
+        mc_results = _mc_parallel(
+            opts.backend, target, queries, assumption, opts.timeout, opts.jobs
+        )
         for (inst, static), res in zip(items, mc_results, strict=True):
             if static is not None:
-                results[inst.id], crosses[inst.id], engines[inst.id] = _merge(static, res), static, "both"
+                results[inst.id], crosses[inst.id], engines[inst.id] = (
+                    _merge(static, res),
+                    static,
+                    "both",
+                )
             else:
                 results[inst.id], engines[inst.id] = res, "mc"
         done += len(items)
@@ -216,16 +333,44 @@ def verify_plan(
     for inst in instances:
         p = inst.pattern.pattern
         res = results[inst.id]
-        expl = tuple(explain_trace(pg, res.trace)) if res.trace is not None and res.status != Status.HOLDS else ()
-        formula = inst.text if inst.text is not None else (p.check.name if p.check else p.analysis or "")
+        expl = (
+            tuple(explain_trace(pg, res.trace))
+            if res.trace is not None and res.status != Status.HOLDS
+            else ()
+        )
+        formula = (
+            inst.text if inst.text is not None else (p.check.name if p.check else p.analysis or "")
+        )
         outcomes.append(
-            Outcome(inst.id, p.id, inst.title, p.kind, p.severity, focus.get(inst.id, inst.binding.commands), inst.binding.vehicles,
-                    formula, engines[inst.id], res, expl, crosses.get(inst.id))
+            Outcome(
+                inst.id,
+                p.id,
+                inst.title,
+                p.kind,
+                p.severity,
+                focus.get(inst.id, inst.binding.commands),
+                inst.binding.vehicles,
+                formula,
+                engines[inst.id],
+                res,
+                expl,
+                crosses.get(inst.id),
+            )
         )
     used = {i.pattern.pattern.id for i in instances}
     rules = tuple(_rule(lp_) for lp_ in lib.patterns if lp_.pattern.id in used)
-    lines = {cid: line for cid in pg.plan.commands if (line := lp.line_of(lp.command_path(cid))) is not None}
+    lines = {
+        cid: line
+        for cid in pg.plan.commands
+        if (line := lp.line_of(lp.command_path(cid))) is not None
+    }
     return PlanReport(
-        lp.source, pg.plan.name or Path(lp.source).stem, tuple(outcomes), rules, tuple(findings), tuple(warnings),
-        lines, time.perf_counter() - t0,
+        lp.source,
+        pg.plan.name or Path(lp.source).stem,
+        tuple(outcomes),
+        rules,
+        tuple(findings),
+        tuple(warnings),
+        lines,
+        time.perf_counter() - t0,
     )

@@ -24,7 +24,11 @@ class ExampleOutcome:
     detail: str
 
 
-def run_examples(library: Library, patterns: Iterable[LoadedPattern] | None = None, options: VerifyOptions | None = None) -> list[ExampleOutcome]:
+def run_examples(
+    library: Library,
+    patterns: Iterable[LoadedPattern] | None = None,
+    options: VerifyOptions | None = None,
+) -> list[ExampleOutcome]:
     """Return the outcome of every example of the chosen patterns (default: all of the library)."""
     base = options or VerifyOptions()
     out = []
@@ -33,8 +37,13 @@ def run_examples(library: Library, patterns: Iterable[LoadedPattern] | None = No
         for i, ex in enumerate(p.examples):
             loaded = load_example(lp, i)
             opts = VerifyOptions(
-                library=str(library.folder), properties=(p.id,), backend=base.backend, engine=base.engine,
-                cross_check=base.cross_check, assume=ex.assume, timeout=base.timeout,
+                library=str(library.folder),
+                properties=(p.id,),
+                backend=base.backend,
+                engine=base.engine,
+                cross_check=base.cross_check,
+                assume=ex.assume,
+                timeout=base.timeout,
             )
             report = verify_plan((loaded.plan, loaded.grafcet), opts, library=library)
             got = {o.id: o.status for o in report.outcomes}
@@ -56,5 +65,9 @@ def run_examples(library: Library, patterns: Iterable[LoadedPattern] | None = No
                     elif have.value.lower() != want:
                         problems.append(f"{k}: {have.value}, expected {want.upper()}")
             detail = "; ".join(problems) or ", ".join(f"{k}: {v.value}" for k, v in got.items())
-            out.append(ExampleOutcome(p.id, ex.name, str(lp.path), lp.line_of(["examples", i]), not problems, detail))
+            out.append(
+                ExampleOutcome(
+                    p.id, ex.name, str(lp.path), lp.line_of(["examples", i]), not problems, detail
+                )
+            )
     return out

@@ -20,7 +20,9 @@ def test_pattern_examples_pass_with_cross_check() -> None:
 
 def test_a_wrong_expectation_fails(tmp_path) -> None:
     src = (load_library().get("no-shared-place").path).read_text(encoding="utf-8")
-    (tmp_path / "p.yaml").write_text(src.replace("expect: violated", "expect: holds"), encoding="utf-8")
+    (tmp_path / "p.yaml").write_text(
+        src.replace("expect: violated", "expect: holds"), encoding="utf-8"
+    )
     outcomes = run_examples(load_library(tmp_path))
     assert [o.passed for o in outcomes] == [True, False]
     assert "VIOLATED" in outcomes[1].detail and outcomes[1].line is not None

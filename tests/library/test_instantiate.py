@@ -31,7 +31,10 @@ def test_odd_ids_resolve_to_their_steps() -> None:
     inst = insts["no-shared-place[go (fast),there]"]
     assert inst.text == 'AG !(active("go (fast)") & active(there))'
     preds = [f for f in s.subformulas(inst.formula) if isinstance(f, s.Pred)]
-    assert {p.expr for p in preds} == {StepVar(pg.trace.command_step["go (fast)"]), StepVar(pg.trace.command_step["there"])}
+    assert {p.expr for p in preds} == {
+        StepVar(pg.trace.command_step["go (fast)"]),
+        StepVar(pg.trace.command_step["there"]),
+    }
 
 
 def test_default_queries_of_the_handover() -> None:
@@ -42,12 +45,14 @@ def test_default_queries_of_the_handover() -> None:
     )
     assert qs["condition-reachable[ugv_drop]"].text == "EF var(ugv_dropDone)"
     assert "missions-end" in qs and "no-circular-wait" not in qs  # only ctl-kind properties
-    assert all(not isinstance(f, s.Call | s.Name) for q in qs.values() for f in s.subformulas(q.formula))
+    assert all(
+        not isinstance(f, s.Call | s.Name) for q in qs.values() for f in s.subformulas(q.formula)
+    )
 
 
 def test_sandbox_refuses_attribute_escapes(tmp_path: Path) -> None:
     (tmp_path / "p.yaml").write_text(
-        'id: evil\ntitle: t\nkind: ctl\nselect: {scope: plan}\nrationale: r\n'
+        "id: evil\ntitle: t\nkind: ctl\nselect: {scope: plan}\nrationale: r\n"
         "formula: \"{{ ''.__class__.__mro__[1].__subclasses__() }}\"\n",
         encoding="utf-8",
     )

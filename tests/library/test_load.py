@@ -28,9 +28,19 @@ def write(tmp_path: Path, name: str, text: str) -> Path:
 def test_shipped_library_has_the_paper_patterns() -> None:
     lib = load_library()
     ids = {lp.pattern.id for lp in lib.patterns}
-    assert {"mission-begins", "mission-ends", "grab-then-drop", "required-kinds", "no-circular-wait",
-            "condition-reachable", "missions-can-end", "missions-end", "grab-drop-response",
-            "no-shared-place", "no-shared-object"} <= ids
+    assert {
+        "mission-begins",
+        "mission-ends",
+        "grab-then-drop",
+        "required-kinds",
+        "no-circular-wait",
+        "condition-reachable",
+        "missions-can-end",
+        "missions-end",
+        "grab-drop-response",
+        "no-shared-place",
+        "no-shared-object",
+    } <= ids
     assert lib.vocabulary.category_of("takeOff") == "begin"
     assert lib.vocabulary.category_of("land") == "end"
     assert lib.vocabulary.category_of("flyTo") == "motion"
@@ -69,7 +79,9 @@ def test_malformed_yaml_has_line_and_column(tmp_path: Path) -> None:
 
 
 def test_pair_selector_needs_first_and_second(tmp_path: Path) -> None:
-    p = write(tmp_path, "p.yaml", GOOD.replace("{scope: command, category: [motion]}", "{scope: pair}"))
+    p = write(
+        tmp_path, "p.yaml", GOOD.replace("{scope: command, category: [motion]}", "{scope: pair}")
+    )
     with pytest.raises(InputError, match="needs 'first' and 'second'"):
         load_pattern(p)
 

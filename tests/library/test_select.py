@@ -18,15 +18,22 @@ def motion(cid: str, x: float, y: float, z: float | None = None) -> dict:
 
 
 def plan(safety: float, *missions: list[dict]) -> Plan:
-    return Plan.model_validate({
-        "safety_distance": safety,
-        "vehicles": [{"id": f"v{i}", "type": "UGV"} for i in range(len(missions))],
-        "missions": [{"vehicle": f"v{i}", "commands": cmds} for i, cmds in enumerate(missions)],
-    })
+    return Plan.model_validate(
+        {
+            "safety_distance": safety,
+            "vehicles": [{"id": f"v{i}", "type": "UGV"} for i in range(len(missions))],
+            "missions": [{"vehicle": f"v{i}", "commands": cmds} for i, cmds in enumerate(missions)],
+        }
+    )
 
 
 def pairs(p: Plan, relation: tuple[str, ...], cat: str = "motion") -> list[tuple[str, ...]]:
-    sel = Selector(scope="pair", first=CommandFilter(category=(cat,)), second=CommandFilter(category=(cat,)), relation=relation)
+    sel = Selector(
+        scope="pair",
+        first=CommandFilter(category=(cat,)),
+        second=CommandFilter(category=(cat,)),
+        relation=relation,
+    )
     return [b.key for b in bindings(sel, p, VOCAB)]
 
 
@@ -43,31 +50,52 @@ def test_same_place_ignores_altitude_and_uses_safety_distance() -> None:
 
 
 def test_same_place_pairs_only_across_vehicles_and_unordered() -> None:
-    p = plan(0.5,
-             [motion("a1", 8.0, 3.0), motion("a2", 8.0, 3.1)],
-             [motion("b1", 8.0, 3.0, 2.0), motion("b2", 0.0, 0.0, 2.0)])
+    p = plan(
+        0.5,
+        [motion("a1", 8.0, 3.0), motion("a2", 8.0, 3.1)],
+        [motion("b1", 8.0, 3.0, 2.0), motion("b2", 0.0, 0.0, 2.0)],
+    )
     assert pairs(p, ("different-vehicles", "same-place")) == [("a1", "b1"), ("a2", "b1")]
 
 
 def test_ordered_pairs_in_one_mission() -> None:
-    p = Plan.model_validate({
-        "vehicles": [{"id": "v", "type": "UGV"}],
-        "missions": [{"vehicle": "v", "commands": [
-            {"id": "g1", "command": "grab", "params": {"object": "box"}},
-            {"id": "d0", "command": "drop", "params": {"object": "crate"}},
-            {"id": "d1", "command": "drop", "params": {"object": "box"}},
-        ]}],
-    })
-    sel = Selector(scope="pair", first=CommandFilter(category=("pick",)), second=CommandFilter(category=("place",)),
-                   relation=("second-after-first", "same-object"))
+    p = Plan.model_validate(
+        {
+            "vehicles": [{"id": "v", "type": "UGV"}],
+            "missions": [
+                {
+                    "vehicle": "v",
+                    "commands": [
+                        {"id": "g1", "command": "grab", "params": {"object": "box"}},
+                        {"id": "d0", "command": "drop", "params": {"object": "crate"}},
+                        {"id": "d1", "command": "drop", "params": {"object": "box"}},
+                    ],
+                }
+            ],
+        }
+    )
+    sel = Selector(
+        scope="pair",
+        first=CommandFilter(category=("pick",)),
+        second=CommandFilter(category=("place",)),
+        relation=("second-after-first", "same-object"),
+    )
     assert [b.key for b in bindings(sel, p, VOCAB)] == [("g1", "d1")]
 
 
 def test_condition_and_mission_scopes() -> None:
-    p = plan(0.0, [{"id": "a", "command": "start"}, {"id": "b", "command": "stop"}],
-             [{"id": "c", "command": "takeOff", "conditions": ["b"]}, {"id": "d", "command": "land", "conditions": ["b"]}])
+    p = plan(
+        0.0,
+        [{"id": "a", "command": "start"}, {"id": "b", "command": "stop"}],
+        [
+            {"id": "c", "command": "takeOff", "conditions": ["b"]},
+            {"id": "d", "command": "land", "conditions": ["b"]},
+        ],
+    )
     conds = bindings(Selector(scope="condition"), p, VOCAB)
-    assert [(b.key, b.context["var"], b.context["waiters"]) for b in conds] == [(("b",), "bDone", ["c", "d"])]
+    assert [(b.key, b.context["var"], b.context["waiters"]) for b in conds] == [
+        (("b",), "bDone", ["c", "d"])
+    ]
     missions = bindings(Selector(scope="mission"), p, VOCAB)
     assert [(b.context["first"], b.context["last"]) for b in missions] == [("a", "b"), ("c", "d")]
     cmds = bindings(Selector(scope="command", category=("begin",)), p, VOCAB)

@@ -16,5 +16,9 @@ def reports() -> tuple[PlanReport, ...]:
     """Return the reports of a plan that holds, a mutual wait and an unguarded same place."""
     return tuple(
         verify_plan(str(p.relative_to(ROOT)) if p.is_relative_to(ROOT) else str(p))
-        for p in (ROOT / "examples" / "package_handover.json", DATA / "mutual_wait.json", DATA / "same_place.json")
+        for p in (
+            ROOT / "examples" / "package_handover.json",
+            DATA / "mutual_wait.json",
+            DATA / "same_place.json",
+        )
     )

@@ -34,7 +34,14 @@ def test_junit_counts_and_failures(tmp_path: Path) -> None:
 def test_inconclusive_is_an_error_not_a_pass(tmp_path: Path) -> None:
     rep = reports()[0]
     o = rep.outcomes[0]
-    unknown = type(o)(**{**o.__dict__, "result": Result(o.id, o.formula, Status.TIMEOUT, "embedded", "none", message="timed out")})
+    unknown = type(o)(
+        **{
+            **o.__dict__,
+            "result": Result(
+                o.id, o.formula, Status.TIMEOUT, "embedded", "none", message="timed out"
+            ),
+        }
+    )
     bad = PlanReport(rep.path, rep.name, (unknown,), rep.rules)
     case = next(iter(next(iter(parse(render_junit([bad]), tmp_path)))))
     assert any(isinstance(x, Error) for x in case.result)

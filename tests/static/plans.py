@@ -49,5 +49,8 @@ def random_plan(seed: int, max_missions: int = 3, max_len: int = 3, max_total: i
                 cmd["conditions"] = sorted(conds[c])
             cmds.append(cmd)
         missions.append({"vehicle": f"v{m}", "commands": cmds})
-    data = {"vehicles": [{"id": f"v{m}", "type": "UGV"} for m in range(n_missions)], "missions": missions}
+    data = {
+        "vehicles": [{"id": f"v{m}", "type": "UGV"} for m in range(n_missions)],
+        "missions": missions,
+    }
     return Plan.model_validate(data)

@@ -7,13 +7,20 @@ from grafcet2smv.static.happens_before import build, describe_cycle
 
 
 def plan(*missions: list[tuple[str, list[str]]]) -> Plan:
-    return Plan.model_validate({
-        "vehicles": [{"id": f"v{i}", "type": "UGV"} for i in range(len(missions))],
-        "missions": [
-            {"vehicle": f"v{i}", "commands": [{"id": c, "command": "wait", "conditions": conds} for c, conds in cmds]}
-            for i, cmds in enumerate(missions)
-        ],
-    })
+    return Plan.model_validate(
+        {
+            "vehicles": [{"id": f"v{i}", "type": "UGV"} for i in range(len(missions))],
+            "missions": [
+                {
+                    "vehicle": f"v{i}",
+                    "commands": [
+                        {"id": c, "command": "wait", "conditions": conds} for c, conds in cmds
+                    ],
+                }
+                for i, cmds in enumerate(missions)
+            ],
+        }
+    )
 
 
 def test_mutual_wait_is_a_named_cycle() -> None:

@@ -12,20 +12,35 @@ VOCAB = load_library().vocabulary
 
 
 def pg_of(cmds: list[tuple[str, str, dict]]):
-    return plan_to_grafcet(Plan.model_validate({
-        "vehicles": [{"id": "v", "type": "UAV"}],
-        "missions": [{"vehicle": "v", "commands": [{"id": i, "command": c, "params": p} for i, c, p in cmds]}],
-    }))
+    return plan_to_grafcet(
+        Plan.model_validate(
+            {
+                "vehicles": [{"id": "v", "type": "UAV"}],
+                "missions": [
+                    {
+                        "vehicle": "v",
+                        "commands": [{"id": i, "command": c, "params": p} for i, c, p in cmds],
+                    }
+                ],
+            }
+        )
+    )
 
 
 def test_dfs_visits_the_mission_in_order() -> None:
-    pg = pg_of([("t", "takeOff", {}), ("f", "flyTo", {"pos_x": 1.0, "pos_y": 1.0}), ("l", "land", {})])
-    assert list(dfs(pg.grafcet, pg.trace.mission_steps["v"][0])) == list(pg.trace.mission_steps["v"][1:])
+    pg = pg_of(
+        [("t", "takeOff", {}), ("f", "flyTo", {"pos_x": 1.0, "pos_y": 1.0}), ("l", "land", {})]
+    )
+    assert list(dfs(pg.grafcet, pg.trace.mission_steps["v"][0])) == list(
+        pg.trace.mission_steps["v"][1:]
+    )
 
 
 def test_first_and_last_command() -> None:
     good = pg_of([("t", "takeOff", {}), ("l", "land", {})])
-    bad = pg_of([("f", "flyTo", {"pos_x": 1.0, "pos_y": 1.0}), ("t", "takeOff", {}), ("h", "loiter", {})])
+    bad = pg_of(
+        [("f", "flyTo", {"pos_x": 1.0, "pos_y": 1.0}), ("t", "takeOff", {}), ("h", "loiter", {})]
+    )
     first = StructuralCheck(name="first-command", category="begin")
     last = StructuralCheck(name="last-command", category="end")
     assert check_structure(first, good, VOCAB, vehicle="v")[0]
@@ -37,16 +52,32 @@ def test_first_and_last_command() -> None:
 
 
 def test_followed_by_same_object() -> None:
-    pg = pg_of([("t", "takeOff", {}), ("g", "grab", {"object": "a"}), ("d", "drop", {"object": "b"}),
-                ("g2", "grab", {"object": "b"}), ("d2", "drop", {"object": "b"}), ("l", "land", {})])
+    pg = pg_of(
+        [
+            ("t", "takeOff", {}),
+            ("g", "grab", {"object": "a"}),
+            ("d", "drop", {"object": "b"}),
+            ("g2", "grab", {"object": "b"}),
+            ("d2", "drop", {"object": "b"}),
+            ("l", "land", {}),
+        ]
+    )
     check = StructuralCheck(name="followed-by", category="place", same_object=True)
     assert not check_structure(check, pg, VOCAB, command="g")[0]
-    assert check_structure(check, pg, VOCAB, command="g2") == (True, "followed by d2 (drop)", ("g2", "d2"))
+    assert check_structure(check, pg, VOCAB, command="g2") == (
+        True,
+        "followed by d2 (drop)",
+        ("g2", "d2"),
+    )
     loose = StructuralCheck(name="followed-by", category="place")
     assert check_structure(loose, pg, VOCAB, command="g")[0]
 
 
 def test_contains() -> None:
     pg = pg_of([("t", "takeOff", {}), ("h", "loiter", {})])
-    assert not check_structure(StructuralCheck(name="contains", categories=("begin", "end")), pg, VOCAB, vehicle="v")[0]
-    assert check_structure(StructuralCheck(name="contains", categories=("begin", "hold")), pg, VOCAB, vehicle="v")[0]
+    assert not check_structure(
+        StructuralCheck(name="contains", categories=("begin", "end")), pg, VOCAB, vehicle="v"
+    )[0]
+    assert check_structure(
+        StructuralCheck(name="contains", categories=("begin", "hold")), pg, VOCAB, vehicle="v"
+    )[0]

@@ -23,8 +23,15 @@ def test_handover_holds_with_the_paper_properties() -> None:
     mutex = got["no-shared-place[ugv_to_handover,uav_to_handover]"]
     assert mutex.formula == "AG !(active(ugv_to_handover) & active(uav_to_handover))"
     assert got["condition-reachable[ugv_drop]"].formula == "EF var(ugv_dropDone)"
-    assert {"mission-begins[ugv]", "mission-ends[uav]", "grab-then-drop[uav_grab]", "no-circular-wait",
-            "missions-can-end", "missions-end", "grab-drop-response[ugv_grab,ugv_drop]"} <= set(got)
+    assert {
+        "mission-begins[ugv]",
+        "mission-ends[uav]",
+        "grab-then-drop[uav_grab]",
+        "no-circular-wait",
+        "missions-can-end",
+        "missions-end",
+        "grab-drop-response[ugv_grab,ugv_drop]",
+    } <= set(got)
     assert rep.warnings == ()
 
 
@@ -41,8 +48,15 @@ def test_mutual_wait_names_the_cycle() -> None:
     assert rep.exit_code == 1
     cyc = next(o for o in rep.outcomes if o.id == "no-circular-wait")
     assert cyc.status == Status.VIOLATED
-    assert "uav_takeoff waits for ugv_go" in cyc.result.message and "ugv_go waits for uav_land" in cyc.result.message
-    assert rep.findings[0].kind == "deadlock" and set(rep.findings[0].commands) == {"uav_takeoff", "ugv_go", "uav_land"}
+    assert (
+        "uav_takeoff waits for ugv_go" in cyc.result.message
+        and "ugv_go waits for uav_land" in cyc.result.message
+    )
+    assert rep.findings[0].kind == "deadlock" and set(rep.findings[0].commands) == {
+        "uav_takeoff",
+        "ugv_go",
+        "uav_land",
+    }
 
 
 def test_same_place_unguarded_has_a_trace_in_plan_words() -> None:
@@ -65,13 +79,20 @@ def test_listing_plan_and_odd_ids() -> None:
 
 def test_property_selection() -> None:
     rep = verify_plan(HANDOVER, VerifyOptions(properties=("no-shared-place", "mission-ends[uav]")))
-    assert [o.id for o in rep.outcomes] == ["mission-ends[uav]", "no-shared-place[ugv_to_handover,uav_to_handover]"]
-    rep = verify_plan(HANDOVER, VerifyOptions(properties=("dwyer.begin-precedes-motion",), engine="auto"))
+    assert [o.id for o in rep.outcomes] == [
+        "mission-ends[uav]",
+        "no-shared-place[ugv_to_handover,uav_to_handover]",
+    ]
+    rep = verify_plan(
+        HANDOVER, VerifyOptions(properties=("dwyer.begin-precedes-motion",), engine="auto")
+    )
     assert rep.outcomes and all(o.engine == "mc" and o.status == Status.HOLDS for o in rep.outcomes)
 
 
 def test_static_engine_refuses_what_it_cannot_decide() -> None:
-    rep = verify_plan(HANDOVER, VerifyOptions(properties=("dwyer.begin-precedes-motion",), engine="static"))
+    rep = verify_plan(
+        HANDOVER, VerifyOptions(properties=("dwyer.begin-precedes-motion",), engine="static")
+    )
     assert rep.outcomes and all(o.status == Status.UNSUPPORTED for o in rep.outcomes)
     assert rep.exit_code == 3
 
@@ -110,7 +131,10 @@ def test_crashing_backend_is_never_holds(monkeypatch: pytest.MonkeyPatch) -> Non
 def test_cli_exit_codes(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["verify", str(HANDOVER)]) == 0
     out = capsys.readouterr().out
-    assert "HOLDS  ugv_to_handover (ugv) and uav_to_handover (uav) are never under way to the same place at once" in out
+    assert (
+        "HOLDS  ugv_to_handover (ugv) and uav_to_handover (uav) are never under way to the same place at once"
+        in out
+    )
     assert main(["verify", str(DATA / "mutual_wait.json")]) == 1
     assert "circular wait" in capsys.readouterr().out
     assert main(["verify", str(DATA / "same_place.json")]) == 1
@@ -118,7 +142,19 @@ def test_cli_exit_codes(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> N
     assert main(["verify", str(HANDOVER), "--engine", "warp"]) == 2
     assert main(["verify", str(HANDOVER), "--property", "no-shared-plac"]) == 2
     assert "did you mean 'no-shared-place'" in capsys.readouterr().err
-    assert main(["verify", str(HANDOVER), "--engine", "static", "--property", "dwyer.begin-precedes-motion"]) == 3
+    assert (
+        main(
+            [
+                "verify",
+                str(HANDOVER),
+                "--engine",
+                "static",
+                "--property",
+                "dwyer.begin-precedes-motion",
+            ]
+        )
+        == 3
+    )
 
 
 def test_cli_formats_and_output_file(tmp_path: Path) -> None:
@@ -126,7 +162,20 @@ def test_cli_formats_and_output_file(tmp_path: Path) -> None:
     assert main(["verify", str(DATA / "same_place.json"), "--format", "json", "-o", str(out)]) == 1
     assert json.loads(out.read_text())["exit_code"] == 1
     sarif = tmp_path / "r.sarif"
-    assert main(["verify", str(HANDOVER), str(DATA / "same_place.json"), "-f", "sarif", "-o", str(sarif)]) == 1
+    assert (
+        main(
+            [
+                "verify",
+                str(HANDOVER),
+                str(DATA / "same_place.json"),
+                "-f",
+                "sarif",
+                "-o",
+                str(sarif),
+            ]
+        )
+        == 1
+    )
     assert len(json.loads(sarif.read_text())["runs"][0]["results"]) >= 1
     assert main(["verify", str(HANDOVER), "-f", "junit", "-o", str(tmp_path / "j.xml")]) == 0
     assert (tmp_path / "j.xml").read_text().startswith("<?xml")
