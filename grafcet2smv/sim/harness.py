@@ -71,7 +71,7 @@ class SimResult:
     events: list[Event]
     log: list[dict[str, Any]]
     metrics: dict[str, dict[str, Metrics]]
-    trajectories: dict[str, list[tuple[float, float, float, float, float]]]
+    trajectories: dict[str, list[tuple[float, float, float, float, float, bool]]]
     slowed: dict[str, list[tuple[float, float]]]
     areas: dict[str, tuple[tuple[float, float], ...]]
     guarded: dict[str, tuple[tuple[float, float], ...]]
@@ -136,7 +136,7 @@ class Harness:
         self.t = 0.0
         self.log: list[dict[str, Any]] = []
         self.metrics = {v: {a: Metrics() for a in self.area_rings} for v in self.vehicles}
-        self.traj: dict[str, list[tuple[float, float, float, float, float]]] = {
+        self.traj: dict[str, list[tuple[float, float, float, float, float, bool]]] = {
             v: [] for v in self.vehicles
         }
         self.slowed: dict[str, list[tuple[float, float]]] = {v: [] for v in self.vehicles}
@@ -351,7 +351,8 @@ class Harness:
                 vid, veh.x, veh.y, veh.z + (0.05 if veh.kind == "UAV" else 0.15), veh.heading
             )
             if n % 5 == 0:
-                self.traj[vid].append((round(self.t, 3), veh.x, veh.y, veh.z, veh.speed))
+                limited = veh.guard_speed is not None and veh.guard_speed < veh.cruise
+                self.traj[vid].append((round(self.t, 3), veh.x, veh.y, veh.z, veh.speed, limited))
             here = Point(veh.x, veh.y)
             for aid, poly in self.area_polys.items():
                 m = self.metrics[vid][aid]

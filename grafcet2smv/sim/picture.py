@@ -76,6 +76,18 @@ def draw(res: SimResult, sc: Scenario, kinds: dict[str, str], title: str, out: P
             fontsize=10,
             weight="bold",
         )
+        ignoring = [v.id for v in sc.vehicles if aid in v.ignore_areas]
+        if ignoring:
+            ax.text(
+                cx,
+                cy - 0.75,
+                f"ignored by the\nplanner of {', '.join(ignoring)}",
+                color="darkred",
+                ha="center",
+                va="top",
+                fontsize=7.5,
+                style="italic",
+            )
         if aid in sc.pylons:
             from .world import PYLON_SPACING, _along
 
@@ -92,6 +104,20 @@ def draw(res: SimResult, sc: Scenario, kinds: dict[str, str], title: str, out: P
         if not traj:
             continue
         color = COLORS.get(kinds.get(vid, ""), "tab:gray")
+        limited = [p if p[5] else None for p in traj]
+        xs = [p[1] if p is not None else float("nan") for p in limited]
+        ys = [p[2] if p is not None else float("nan") for p in limited]
+        if any(p is not None for p in limited):
+            ax.plot(
+                xs,
+                ys,
+                color="gold",
+                lw=7,
+                alpha=0.6,
+                solid_capstyle="butt",
+                zorder=1,
+                label=f"{vid} under a guard speed setpoint",
+            )
         ax.plot(
             [p[1] for p in traj],
             [p[2] for p in traj],
