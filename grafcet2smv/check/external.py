@@ -106,16 +106,6 @@ def by_query(props: Iterable[PropertyLike]) -> dict[str, list[PropertyLike]]:
     return out
 
 
-def needs_fairness(f: s.Formula) -> bool:
-    """Return True if ``f``'s truth can depend on justice constraints (AF, AU, EG; AG AF too).
-
-    Under the plan assumption every state has a fair continuation (spec §5:
-    inputs can always be true infinitely often), so EX/AX/EF/AG/EU keep their
-    meaning on fair paths; only the eventualities and EG change.
-    """
-    return any(isinstance(g, s.AF | s.AU | s.EG) for g in s.subformulas(f))
-
-
 ERROR_CODE = "aux_err"  # the exports' error sink code: 1 conflict, 2 range, 3 unstable
 ERROR_CODES = {1: "conflict", 2: "range", 3: "unstable"}
 

@@ -28,6 +28,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from ..errors import ExportError
+from ..export.relativise import needs_fairness
 from ..grafcet.model import Grafcet
 from .base import COMMANDS_FINISH, Availability, Capability, Query, Target, justice_for
 from .external import (
@@ -38,7 +39,6 @@ from .external import (
     by_query,
     combine,
     formula_text,
-    needs_fairness,
     trace_state,
     uniform,
 )
