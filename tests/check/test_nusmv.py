@@ -507,3 +507,29 @@ def test_availability_and_discovery(tmp_path: Path, monkeypatch) -> None:
     target, qs = handover_target()
     rs = missing.check(target, qs, assumption="none", timeout=5)
     assert all(r.status is Status.TOOL_ERROR and "not found" in r.message for r in rs)
+
+
+def test_trace_state_error_kinds_and_inputs() -> None:
+    from grafcet2smv.check.external import trace_state
+
+    bm = {
+        "x_1": El("step", "1"),
+        "x_2": El("step", "2"),
+        "v_n": El("internal", "n"),
+        "i_a": El("input", "a"),
+        "aux_err": El("aux", "error kind"),
+        "aux_error": El("flag", "error"),
+        "aux_conflict": El("flag", "conflict"),
+        "aux_unstable": El("flag", "unstable"),
+        "o_y": El("output", "y"),
+    }
+    base = {"x_1": True, "x_2": False, "v_n": 2, "i_a": True, "o_y": True}
+    st = trace_state({**base, "aux_err": 2, "aux_error": True, "aux_conflict": True}, {}, bm)
+    assert st.error == "range" and st.active == frozenset({"1"}) and st.values == (("n", 2),)
+    assert st.inputs == (("a", True),)
+    st = trace_state({**base, "aux_err": 3, "aux_error": True, "aux_unstable": True}, {}, bm)
+    assert st.error == "unstable"
+    st = trace_state({**base, "aux_error": True, "aux_conflict": True}, {}, bm)  # no code printed
+    assert st.error == "conflict"
+    st = trace_state({**base, "aux_err": 0, "aux_error": False}, {}, bm, event=False)
+    assert st.error is None and st.inputs == ()
