@@ -24,7 +24,7 @@ import math
 import re
 from typing import Any
 
-from lark import Lark, Token, Transformer, UnexpectedInput, v_args
+from lark import Lark, Token, Transformer, UnexpectedInput, UnexpectedToken, v_args
 
 from ..errors import PlanSyntaxError
 from .model import Plan
@@ -92,8 +92,11 @@ def _parse(text: str, start: str, lineno: int, source: str | None) -> Any:
     try:
         return _Tree().transform(_parser.parse(text, start=start))
     except UnexpectedInput as exc:
-        got = text[exc.pos_in_stream : exc.pos_in_stream + 12] if exc.pos_in_stream is not None else ""
+        at_end = isinstance(exc, UnexpectedToken) and exc.token.type == "$END"
+        pos = exc.pos_in_stream
+        got = "" if at_end or pos is None else text[pos : pos + 12]
         what = f"unexpected {got.split()[0]!r}" if got.strip() else "unexpected end of line"
+        column = len(text.rstrip()) + 1 if at_end else exc.column
         hint = {
             "tp_line": "expected 'TIMEPOINT: COMMAND VEHICLE key=value ...'",
             "cont_line": "expected 'COMMAND VEHICLE key=value ...'",
@@ -101,7 +104,7 @@ def _parse(text: str, start: str, lineno: int, source: str | None) -> Any:
             " or 'TIMEPOINT: COMMAND VEHICLE ...'",
         }[start]
         raise PlanSyntaxError(
-            f"{what}; {hint}", source=source, line=lineno, column=exc.column
+            f"{what}; {hint}", source=source, line=lineno, column=column
         ) from None
 
 
