@@ -586,11 +586,15 @@ class ITSChecker:
                 assumption=assumption,
                 message=f"GAL export: {exc}",
             )
-        todo = [q for q in queries if not (fair and needs_fairness(q.formula))]
-        wanted = {q.id for q in todo}
-        live = [p for p in export.properties if not p.refused and p.query_id in wanted]
-        ctl_props = [p for p in live if p.file == ".ctl"]
-        prop_props = [p for p in live if p.file == ".prop"]
+        wanted = {q.id for q in queries if not (fair and needs_fairness(q.formula))}
+        written = [p for p in export.properties if not p.refused]
+        # a tool runs if one wanted property is in its file; its output is read for the whole file
+        ctl_props = [p for p in written if p.file == ".ctl"]
+        prop_props = [p for p in written if p.file == ".prop"]
+        if not any(p.query_id in wanted for p in ctl_props):
+            ctl_props = []
+        if not any(p.query_id in wanted for p in prop_props):
+            prop_props = []
         found = self.binaries()
         parts: dict[str, PartVerdict] = {}
         budget = DEFAULT_TIMEOUT if timeout is None else timeout

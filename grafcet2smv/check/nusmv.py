@@ -258,7 +258,11 @@ def expected_order(props: Sequence[PropertyLike]) -> list[PropertyLike]:
 
 
 def match_verdicts(props: Sequence[PropertyLike], output: SmvOutput) -> dict[str, SmvVerdict | str]:
-    """Return, per exported property name, its verdict, or why none could be read (a message)."""
+    """Return, per exported property name, its verdict, or why none could be read (a message).
+
+    The printed formula must be the exported one up to brackets and spaces (or
+    its NAME, if NuSMV's ``prop_print_method`` is set to names).
+    """
     out: dict[str, SmvVerdict | str] = {}
     order = expected_order(props)
     for i, p in enumerate(order):
@@ -267,7 +271,8 @@ def match_verdicts(props: Sequence[PropertyLike], output: SmvOutput) -> dict[str
             continue
         v = output.verdicts[i]
         want_kind = _PRINTED_AS.get(p.kind.upper(), "specification")
-        if v.kind != want_kind or normalise_spec(v.text) != normalise_spec(p.text):
+        same = normalise_spec(v.text) == normalise_spec(p.text) or v.text.strip("' ") == p.name
+        if v.kind != want_kind or not same:
             out[p.name] = (
                 f"verdict {i + 1} of the output is for {v.kind} {v.text!r},"
                 f" expected {want_kind} {p.text!r}"

@@ -296,6 +296,10 @@ def test_text_mismatch_is_a_tool_error_not_a_verdict() -> None:
         assumption="none",
     )
     assert rs[0].status is Status.TOOL_ERROR and rs[1].status is Status.VIOLATED
+    # printed by NAME (prop_print_method=name): matched by name, in order
+    named = fixture("same_target.stdout").replace("AG !(x12 & x22)  is", "'p0'  is")
+    m = match_verdicts(props, parse_output(named))
+    assert not isinstance(m["p0"], str) and not m["p0"].holds
 
 
 def test_missing_verdicts_in_truncated_output_are_never_holds() -> None:
