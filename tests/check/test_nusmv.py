@@ -537,3 +537,32 @@ def test_trace_state_error_kinds_and_inputs() -> None:
     assert st.error == "conflict"
     st = trace_state({**base, "aux_err": 0, "aux_error": False}, {}, bm, event=False)
     assert st.error is None and st.inputs == ()
+
+
+def test_lasso_whose_loop_starts_in_a_transient_state() -> None:
+    from grafcet2smv.check.nusmv import SmvState, SmvTrace
+
+    bm = {"x_1": El("step", "1"), "x_2": El("step", "2"), "aux_stable": El("aux", "stable state")}
+
+    def st(label: str, x1: bool, x2: bool, stable: bool, loop: bool = False) -> SmvState:
+        return SmvState(label, {"x_1": x1, "x_2": x2, "aux_stable": stable}, {}, loop)
+
+    raw = SmvTrace(
+        "CTL Counterexample",
+        "Counterexample",
+        (
+            st("1.1", True, False, True),
+            st("1.2", True, False, False),
+            st("1.3", False, True, True),
+            st("1.4", False, True, False, loop=True),
+            st("1.5", True, False, True),
+            st("1.6", False, True, False),  # repeats 1.4
+        ),
+    )
+    t = to_trace(raw, bm, "counterexample")
+    assert t is not None
+    assert [sorted(s.active) for s in t.states] == [["1"], ["2"], ["1"], ["1"]]
+    assert t.loop_start == 2  # the stable state the looping evolution ends in
+    # stable states cannot be told apart if NuSMV did not print aux_stable
+    hidden = SmvTrace("", "", tuple(SmvState(s.label, {"x_1": True}) for s in raw.states))
+    assert to_trace(hidden, bm, "counterexample") is None
