@@ -45,15 +45,26 @@ def test_iswithin_is_precomputed_from_the_geometry() -> None:
     ]
 
 
-def test_pellet_infers_the_fault_of_a_vehicle_inside() -> None:
-    kb = tick_kb([("ugv", "UGV", (5.0, 3.0), (5.5, 3.0), 0.8)])
+def test_pellet_infers_the_faults_of_vehicles_inside() -> None:
+    kb = tick_kb(
+        [
+            ("ugv", "UGV", (5.0, 3.0), (5.5, 3.0), 0.8),
+            ("uav", "UAV", (4.5, 2.0), (7.0, 2.0), 2.0),
+            ("far", "UAV", (1.0, 1.0), (1.5, 1.0), 2.0),
+        ]
+    )
     got = pellet_conclusions(geofence(), kb)
     assert got == {
         ("Fault", "ugv", "The UGV is inside a restricted area"),
         ("Velocity", "ugv", 0.0),
         ("ImpendingFault", "ugv", "The UGV may enter a restricted area"),
         ("Velocity", "ugv", 0.4),
+        ("Fault", "uav", "The UAV is inside a restricted area"),
+        ("Loiter", "uav", True),
     }
+    from grafcet2smv.runtime.owl import engine_conclusions
+
+    assert engine_conclusions(geofence(), kb) == got
 
 
 def test_engine_agrees_with_pellet_on_recorded_handover_ticks() -> None:
