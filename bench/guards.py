@@ -58,20 +58,22 @@ def _percentile(xs: list[float], q: float) -> float:
     return ys[min(len(ys) - 1, round(q * (len(ys) - 1)))]
 
 
-def bench_fleet(n_vehicles: int, n_areas: int, ticks: int) -> list[float]:
-    """Return per-tick wall times (s) of Guard.tick for the fleet."""
+def bench_fleet(n_vehicles: int, n_areas: int, ticks: int) -> tuple[list[float], list[float]]:
+    """Return per-tick wall and thread-CPU times (s) of Guard.tick for the fleet."""
     rules = load_rules(asset_dir("runtime") / "rules" / "geofence.swrl")
     guard = Guard(rules, _areas(n_areas), horizon=2.0)
     fleet = _fleet(n_vehicles, random.Random(6))
     inputs = [_states(fleet, k / RATE) for k in range(ticks)]
     for st in inputs[:20]:
         guard.tick(st[0].stamp, st)
-    times = []
+    times, cpu = [], []
     for st in inputs:
+        c0 = time.thread_time()
         t0 = time.perf_counter()
         guard.tick(st[0].stamp, st)
         times.append(time.perf_counter() - t0)
-    return times
+        cpu.append(time.thread_time() - c0)
+    return times, cpu
 
 
 def main() -> None:
@@ -80,14 +82,20 @@ def main() -> None:
     ap.add_argument("--ticks", type=int, default=1000)
     ap.add_argument("--pellet-runs", type=int, default=3)
     args = ap.parse_args()
-    print("geofence rules (R1, R2, U1, U2), Guard.tick = fail-safe + facts + engine + setpoints + events")
+    print(
+        "geofence rules (R1, R2, U1, U2);"
+        " Guard.tick = fail-safe + facts + engine + setpoints + events"
+    )
     for nv, na in ((2, 1), (10, 4), (100, 4)):
-        ts = bench_fleet(nv, na, args.ticks)
+        ts, cpu = bench_fleet(nv, na, args.ticks)
         med, p99 = statistics.median(ts), _percentile(ts, 0.99)
+        cmed, cp99 = statistics.median(cpu), _percentile(cpu, 0.99)
         print(
-            f"  {nv:3d} vehicles x {na} areas: tick median {med * 1e6:8.1f} us, p99 {p99 * 1e6:8.1f} us;"
-            f" per vehicle median {med / nv * 1e6:6.1f} us, p99 {p99 / nv * 1e6:6.1f} us;"
-            f" 50 Hz budget used {med * RATE * 100:5.1f} % of one core"
+            f"  {nv:3d} vehicles x {na} areas, {len(ts)} ticks:"
+            f" wall per tick median {med * 1e6:7.1f} us,"
+            f" p99 {p99 * 1e6:7.1f} us; per vehicle median {med / nv * 1e6:5.1f} us,"
+            f" p99 {p99 / nv * 1e6:6.1f} us | CPU per vehicle median {cmed / nv * 1e6:5.1f} us,"
+            f" p99 {cp99 / nv * 1e6:6.1f} us | 50 Hz uses {med * RATE * 100:4.1f} % of one core"
         )
         if nv == 2:
             handover_tick = med

@@ -1,4 +1,4 @@
-"""Benchmark the simulation harness: how much faster than real time the handover runs in DIRECT mode.
+"""Benchmark the simulation harness: how much faster than real time the handover runs (DIRECT).
 
 Run: .venv/bin/python bench/sim.py [--runs N]
 """
