@@ -33,7 +33,7 @@ def timed(fn: Callable[[], object], runs: int) -> float:
 
 
 def big_plan(missions: int, commands: int) -> dict:
-    """Return a plan of ``missions`` chains of ``commands`` driveTo, each waiting for the previous mission."""
+    """Return ``missions`` chains of ``commands`` driveTo, each waiting for the previous one."""
     out = []
     for m in range(missions):
         cmds = []
@@ -60,15 +60,15 @@ def main() -> None:
     print(f"load_plan handover listing: {timed(lambda: load_plan(listing), 50):.2f} ms")
     print(f"plan_to_grafcet handover: {timed(lambda: plan_to_grafcet(pg.plan), 50):.2f} ms")
     svg_ms = timed(lambda: render_svg(pg.grafcet, pg.trace, plan=pg.plan), 20)
-    print(
-        f"render_svg handover: {svg_ms:.1f} ms; render_dot: {timed(lambda: render_dot(pg.grafcet, pg.trace), 20):.1f} ms"
-    )
+    dot_ms = timed(lambda: render_dot(pg.grafcet, pg.trace), 20)
+    print(f"render_svg handover: {svg_ms:.1f} ms; render_dot: {dot_ms:.1f} ms")
     text = json.dumps(big_plan(5, 60))
     medium = plan_to_grafcet(parse_plan_json(text).plan)
     svg = render_svg(medium.grafcet, medium.trace, plan=medium.plan)
     ms = timed(lambda: render_svg(medium.grafcet, medium.trace, plan=medium.plan), 3)
     print(
-        f"render_svg 5 missions x 60 commands ({len(medium.grafcet.steps)} steps): {ms:.0f} ms, {len(svg) / 1e3:.0f} kB"
+        f"render_svg 5 missions x 60 commands ({len(medium.grafcet.steps)} steps):"
+        f" {ms:.0f} ms, {len(svg) / 1e3:.0f} kB"
     )
     with tempfile.TemporaryDirectory() as tmp:
         os.environ["GRAFCET2SMV_MAX_PLAN_BYTES"] = str(50_000_000)
@@ -81,7 +81,8 @@ def main() -> None:
         plan_to_grafcet(lp.plan)
         t2 = time.perf_counter()
         print(
-            f"{size:.1f} MB plan (90 000 commands): load_plan {(t1 - t0):.2f} s, plan_to_grafcet {(t2 - t1):.2f} s"
+            f"{size:.1f} MB plan (90 000 commands): load_plan {(t1 - t0):.2f} s,"
+            f" plan_to_grafcet {(t2 - t1):.2f} s"
         )
         raw = path.read_text(encoding="utf-8")
         bad = (
@@ -95,7 +96,8 @@ def main() -> None:
             load_plan(path)
         except PlanError as exc:
             print(
-                f"same plan, NaN in the last command: error located in {time.perf_counter() - t0:.2f} s ({exc.path})"
+                "same plan, NaN in the last command: error located in"
+                f" {time.perf_counter() - t0:.2f} s ({exc.path})"
             )
 
 

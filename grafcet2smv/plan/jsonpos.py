@@ -10,7 +10,7 @@ import json
 import math
 import re
 from collections.abc import Sequence
-from json.decoder import scanstring
+from json.decoder import scanstring  # type: ignore[attr-defined]
 
 _WS = " \t\r\n"
 _decoder = json.JSONDecoder()

@@ -23,7 +23,7 @@ from pydantic import (
 )
 from pydantic_core import PydanticCustomError
 
-PLAN_FORMAT = "grafcet2smv/plan@1"
+PLAN_FORMAT: Literal["grafcet2smv/plan@1"] = "grafcet2smv/plan@1"
 
 NonEmptyStr = Annotated[str, Field(min_length=1)]
 ParamValue = StrictBool | StrictInt | StrictFloat | StrictStr

@@ -59,7 +59,10 @@ def test_quoted_parameter_names():
 
 
 def test_header_lines():
-    text = 'plan "my plan"\nsafety_distance 1.5\nvehicle "rover 1" UGV\narea zone 0,0 1,0 1,1\n0: start "rover 1"\n'
+    text = (
+        'plan "my plan"\nsafety_distance 1.5\nvehicle "rover 1" UGV\n'
+        'area zone 0,0 1,0 1,1\n0: start "rover 1"\n'
+    )
     plan = parse_plan_listing(text).plan
     assert plan.name == "my plan" and plan.safety_distance == 1.5
     assert plan.vehicles[0].id == "rover 1" and plan.areas[0].polygon == ((0, 0), (1, 0), (1, 1))
