@@ -120,7 +120,12 @@ def _value_map(enc: Encoding, variable: str, value: Expr | IntExpr) -> dict[obje
 
 def compose(enc: Encoding, f: Vector, g: Vector) -> Vector:
     """Return f ∘ g: each component of f with the situation bits replaced by g's functions."""
-    return {v: enc.bdd.let(g, u) for v, u in f.items()}
+    bdd = enc.bdd
+    out: Vector = {}
+    for v, u in f.items():
+        sub = {w: g[w] for w in bdd.support(u) if w in g}
+        out[v] = bdd.let(sub, u) if sub else u
+    return out
 
 
 @dataclass(frozen=True)
@@ -134,11 +139,30 @@ class Evolution:
     iterations: int
 
 
-def evolve(enc: Encoding, f: MicroStep, clock: Clock) -> Evolution:
-    """Return the fixpoint of the transient evolution (squaring if acyclic, else Floyd)."""
+STRATEGIES = ("linear", "squaring")
+
+
+def evolve(enc: Encoding, f: MicroStep, clock: Clock, strategy: str = "linear") -> Evolution:
+    """Return the fixpoint of the transient evolution (acyclic: linear or squaring; else Floyd)."""
     if nx.is_directed_acyclic_graph(enc.grafcet.graph):
-        return _squaring(enc, f, clock)
+        return _squaring(enc, f, clock) if strategy == "squaring" else _linear(enc, f, clock)
     return _floyd(enc, f, clock)
+
+
+def _linear(enc: Encoding, f: MicroStep, clock: Clock) -> Evolution:
+    """Return f^k for the first k with f^(k+1) = f^k (f's components are small: cheap steps)."""
+    bdd = enc.bdd
+    gk, err, rng = dict(f.next), f.error, f.range_first
+    n = 0
+    while True:
+        clock.tick()
+        n += 1
+        g1 = compose(enc, f.next, gk)
+        if all(g1[v] == gk[v] for v in gk):
+            return Evolution(gk, err, err & rng, bdd.false, n)
+        rng = bdd.ite(err, rng, bdd.let(gk, f.range_first))
+        err = err | bdd.let(gk, f.error)
+        gk = g1
 
 
 def _squaring(enc: Encoding, f: MicroStep, clock: Clock) -> Evolution:
@@ -183,10 +207,12 @@ def _floyd(enc: Encoding, f: MicroStep, clock: Clock) -> Evolution:
         tort = compose(enc, f.next, tort)
 
 
-def event_function(enc: Encoding, clock: Clock) -> tuple[Vector, Evolution]:
+def event_function(
+    enc: Encoding, clock: Clock, strategy: str = "linear"
+) -> tuple[Vector, Evolution]:
     """Return F*: the next value of every state bit after one external event (errors as sinks)."""
     bdd = enc.bdd
-    evo = evolve(enc, micro_step(enc), clock)
+    evo = evolve(enc, micro_step(enc), clock, strategy)
     sink = enc.error
     bad = sink | evo.error | evo.unstable
     F: Vector = {}

@@ -50,17 +50,25 @@ class Evaluator:
         return self.pre(p & self.fair)
 
     def eu(self, p: Node, q: Node, fair: bool = True) -> Node:
-        """Return E[p U q] (q restricted to fair states unless ``fair`` is False)."""
+        """Return E[p U q] (q restricted to fair states unless ``fair`` is False).
+
+        Only the frontier's pre-image is computed each round: EX distributes over ∨.
+        """
         Y = q & self.fair if fair else q
-        while True:
+        frontier = Y
+        while frontier != self.bdd.false:
             self.model.clock.tick()
-            new = Y | (p & self.pre(Y))
-            if new == Y:
-                return Y
-            Y = new
+            frontier = p & self.pre(frontier) & ~Y
+            Y |= frontier
+        return Y
 
     def eg(self, p: Node) -> Node:
-        """Return EG p on fair paths (Emerson–Lei; plain νZ. p ∧ EX Z without justice)."""
+        """Return EG p on fair paths (Emerson–Lei; plain νZ. p ∧ EX Z without justice).
+
+        The constraints are applied one after the other to the current Z (a chaotic
+        iteration of the same monotone operator, hence the same greatest fixpoint);
+        Z(F*) is recomputed only when Z has changed, and E[Z U T] is skipped when T = Z.
+        """
         m = self.model
         Z = p & self.universe
         while True:
@@ -69,9 +77,13 @@ class Evaluator:
             if not m.justice:
                 Z = Z & self.pre(Z)
             else:
+                after, after_of = None, None
                 for k in range(len(m.justice)):
-                    target = Z & self.universe & m.pre_k(Z, k)
-                    Z = Z & self.eu(Z, target, fair=False)
+                    if after_of is None or after_of != Z:
+                        after, after_of = m.after(Z), Z
+                    target = Z & self.universe & m.pre_k(Z, k, after=after)
+                    if target != Z:
+                        Z = Z & self.eu(Z, target, fair=False)
             if Z == old:
                 return Z
 

@@ -100,9 +100,11 @@ class SymbolicModel:
         return int(self.bdd.count(S, nvars=len(self.enc.state_bits)))
 
 
-def build_model(enc: Encoding, justice: Sequence[Justice], clock: Clock) -> SymbolicModel:
+def build_model(
+    enc: Encoding, justice: Sequence[Justice], clock: Clock, strategy: str = "linear"
+) -> SymbolicModel:
     """Return the symbolic model of ``enc`` under the justice constraints (spec §5)."""
-    F, evo = event_function(enc, clock)
+    F, evo = event_function(enc, clock, strategy)
     js: list[Node] = []
     for j in justice:
         # J_k(s, i) = ¬X_s ∨ input; vacuously true in an error sink (no further events)
