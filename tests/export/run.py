@@ -1,0 +1,61 @@
+"""Run the exported models through the test interpreters: stable states and verdicts (tests)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from grafcet2smv.check.base import Query, Target
+from grafcet2smv.export.encoding import analyse
+from grafcet2smv.export.smv import export_smv
+
+from .ctl_explicit import FairCTL
+from .models import project_state
+from .oracle import Proj, project, reachable
+from .smv_subset import STABLE_MARK, Evaluator, explore, parse_smv
+
+
+def reference_projections(target: Target) -> set[Proj]:
+    g = target.grafcet
+    an = analyse(g)
+    seen, _ = reachable(g)
+    return {project(g, s, an.edges) for s in seen}
+
+
+class SmvRun:
+    """An exported SMV model, parsed, explored and ready to evaluate its specs."""
+
+    def __init__(self, target: Target, queries: list[Query], assumption: str, flavour: str = "nusmv") -> None:
+        self.target = target
+        self.export = export_smv(target, queries, assumption, flavour)
+        self.model = parse_smv(self.export.text)
+        self.an = analyse(target.grafcet)
+        forget = frozenset(
+            k for k, el in self.export.backmap.items() if el.kind == "input" and el.name not in self.an.edges
+        )
+        self.seen, self.edges = explore(self.model, "aux_stable", forget, keep="aux_ev")
+
+    def stable_projections(self) -> set[Proj]:
+        out: set[Proj] = set()
+        for s in self.seen:
+            d = dict(s)
+            if d.pop(STABLE_MARK):
+                out |= project_state(d, self.export.backmap, self.target.grafcet, self.an.edges)
+        return out
+
+    def _label(self, node: Any, e: Any) -> bool:
+        d = dict(node)
+        mark = d.pop(STABLE_MARK)
+        return bool(Evaluator(self.model, d, {"aux_stable": True} if mark else None).eval(e))
+
+    def verdicts(self) -> dict[str, bool]:
+        """Return spec name -> holds, as NuSMV would decide it (fair CTL, all initial states)."""
+        ctl = FairCTL(self.seen, self.edges, self._label, self.model.fairness)
+        init = [n for n in self.seen if dict(n)["aux_init"] is True]
+        out = {}
+        for kind, name, e in self.model.specs:
+            if kind == "INVARSPEC":
+                out[name] = all(self._label(n, e) for n in self.seen)
+            else:
+                sat = ctl.sat(e)
+                out[name] = all(n in sat for n in init)
+        return out
