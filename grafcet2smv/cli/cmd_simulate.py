@@ -48,8 +48,8 @@ def simulate(
     from ..sim.harness import Harness, SimOptions
     from ..sim.picture import draw
     from ..sim.report import report_data, report_json, summary_lines
-    from ..sim.scenario import check_against_plan, load_scenario
-    from .common import load_input
+    from ..sim.scenario import check_against_plan, fit_to_plan, load_scenario
+    from .common import load_input, warn
 
     loaded = load_input(plan)
     if loaded.plan_grafcet is None:
@@ -59,9 +59,12 @@ def simulate(
     pg = loaded.plan_grafcet
     sc_path = scenario or asset_dir("runtime") / DEFAULT_SCENARIO
     sc = load_scenario(sc_path)
-    check_against_plan(
-        sc, [v.id for v in pg.plan.vehicles], [a.id for a in pg.plan.areas], str(sc_path)
-    )
+    vehicles, areas = [v.id for v in pg.plan.vehicles], [a.id for a in pg.plan.areas]
+    if scenario is None:  # the shipped scenario adapts to the plan; a user's must fit it
+        sc, dropped = fit_to_plan(sc, vehicles, areas)
+        for what in dropped:
+            warn(f"{sc_path}: the plan has no {what}; left out of the default scenario")
+    check_against_plan(sc, vehicles, areas, str(sc_path))
     ruleset = load_rules(rules or asset_dir("runtime") / DEFAULT_RULES)
     try:
         out.mkdir(parents=True, exist_ok=True)

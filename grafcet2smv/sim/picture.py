@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from ..errors import ToolError
 from .harness import SimResult
 from .scenario import Scenario
 
@@ -12,8 +13,10 @@ COLORS = {"UGV": "tab:blue", "UAV": "tab:purple"}
 
 def draw(res: SimResult, sc: Scenario, kinds: dict[str, str], title: str, out: Path) -> None:
     """Write the PNG picture of ``res`` to ``out``."""
-    import matplotlib
-
+    try:
+        import matplotlib
+    except ImportError as exc:
+        raise ToolError("matplotlib is not installed (pip install 'grafcet2smv[sim]')") from exc
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from matplotlib.patches import Polygon as Patch

@@ -204,3 +204,26 @@ def check_against_plan(
             raise InputError(
                 f"unknown vehicle {f.vehicle!r}", source=source, path=f"sensor_faults[{i}].vehicle"
             )
+
+
+def fit_to_plan(
+    sc: Scenario, vehicles: Sequence[str], areas: Sequence[str]
+) -> tuple[Scenario, list[str]]:
+    """Return ``sc`` without the vehicles and areas the plan lacks, and what was dropped."""
+    known = set(areas) | {a.id for a in sc.restricted_areas}
+    dropped = [f"vehicle {v.id}" for v in sc.vehicles if v.id not in vehicles]
+    dropped += [f"restricted area {a}" for a in sc.pylons if a not in known]
+    kept = tuple(
+        v.model_copy(update={"ignore_areas": tuple(a for a in v.ignore_areas if a in known)})
+        for v in sc.vehicles
+        if v.id in vehicles
+    )
+    faults = tuple(f for f in sc.sensor_faults if f.vehicle in vehicles)
+    fitted = sc.model_copy(
+        update={
+            "vehicles": kept,
+            "pylons": tuple(a for a in sc.pylons if a in known),
+            "sensor_faults": faults,
+        }
+    )
+    return fitted, dropped

@@ -11,6 +11,7 @@ import math
 from collections.abc import Mapping, Sequence
 from typing import Any
 
+from ..errors import ToolError
 from .scenario import Scenario
 
 PYLON_SPACING = 0.6
@@ -141,6 +142,8 @@ def _import_pybullet() -> Any:
         with open(os.devnull, "w") as null:
             os.dup2(null.fileno(), 2)
             import pybullet
+    except ImportError as exc:
+        raise ToolError("pybullet is not installed (pip install 'grafcet2smv[sim]')") from exc
     finally:
         os.dup2(saved, 2)
         os.close(saved)

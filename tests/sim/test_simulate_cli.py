@@ -46,3 +46,27 @@ def test_simulate_bad_scenario_is_one_located_line(
     assert err.startswith(
         f"error: {bad}:5:16: vehicles[0].max_speed: Input should be greater than 0"
     )
+
+
+def test_default_scenario_adapts_to_another_plan(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    plan = json.loads(PLAN.read_text())
+    plan["areas"] = []
+    plan["vehicles"][0]["id"] = plan["missions"][0]["vehicle"] = "rover"
+    other = tmp_path / "other.json"
+    other.write_text(json.dumps(plan))
+    assert main(["simulate", str(other), "--out", str(tmp_path / "out"), "-q"]) == 0
+    err = capsys.readouterr().err
+    assert "the plan has no vehicle ugv" in err and "no restricted area pylons" in err
+    report = json.loads((tmp_path / "out" / "report.json").read_text())
+    assert report["success"] and report["vehicles"] == {"rover": {}, "uav": {}}
+
+
+def test_user_scenario_must_fit_the_plan(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    sc = tmp_path / "sc.yaml"
+    sc.write_text("vehicles:\n  - {id: boat}\n")
+    assert main(["simulate", str(PLAN), "--scenario", str(sc), "--out", str(tmp_path)]) == 2
+    assert "vehicles[0].id: vehicle 'boat' is not in the plan" in capsys.readouterr().err
