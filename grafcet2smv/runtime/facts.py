@@ -51,6 +51,11 @@ class FactBuilder:
     def __post_init__(self) -> None:
         self.area_geometry = {a.id: prep(Polygon(a.polygon)) for a in self.areas}
 
+    def add_area(self, area: AreaShape) -> None:
+        """Guard one more restricted area from the next tick on (perceived during the mission)."""
+        self.areas = [*self.areas, area]
+        self.area_geometry[area.id] = prep(Polygon(area.polygon))
+
     def build(self, states: Iterable[VehicleState]) -> KnowledgeBase:
         """Return the knowledge base of one tick for ``states`` (passed by the fail-safe)."""
         kb = KnowledgeBase()

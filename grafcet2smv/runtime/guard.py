@@ -146,6 +146,10 @@ class Guard:
         pos = st.position if st is not None else None
         return Event(now, c.subject, c.predicate, RISING, c.rule, str(c.value), pos, area)
 
+    def add_area(self, area: AreaShape) -> None:
+        """Guard one more restricted area from the next tick on."""
+        self.facts.add_area(area)
+
     @property
     def area_ids(self) -> frozenset[str]:
         """Return the ids of the guarded areas."""

@@ -75,6 +75,7 @@ class SimResult:
     slowed: dict[str, list[tuple[float, float]]]
     areas: dict[str, tuple[tuple[float, float], ...]]
     guarded: dict[str, tuple[tuple[float, float], ...]]
+    appears: dict[str, float]
     objects: dict[str, tuple[float, float, float]]
     replans: dict[str, int]
     ticks: list[dict[str, Any]] = field(default_factory=list)
@@ -111,9 +112,13 @@ class Harness:
         for a in scenario.restricted_areas:
             self.area_rings[a.id] = a.polygon
         self.area_polys = {a: Polygon(r) for a, r in self.area_rings.items()}
+        self.appears = {a: 0.0 for a in self.area_rings}
+        self.appears.update({a.id: a.appears_at for a in scenario.restricted_areas})
+        self.active_areas = {a for a, t in self.appears.items() if t <= 0}
         margin = scenario.guards.margin
+        known = {a: p for a, p in self.area_polys.items() if a in self.active_areas}
         self.vehicles = {
-            v.id: Vehicle.create(v.id, v.type, scenario.vehicle(v.id), self.area_polys, margin)
+            v.id: Vehicle.create(v.id, v.type, scenario.vehicle(v.id), known, margin)
             for v in plan.vehicles
         }
         self.notifier = Notifier(list(sinks or []))
@@ -121,7 +126,7 @@ class Harness:
         self.guarded = {a: _inflated(r, scenario.guards.buffer) for a, r in self.area_rings.items()}
         self.guard = Guard(
             ruleset,
-            [AreaShape(a, r) for a, r in self.guarded.items()],
+            [AreaShape(a, r) for a, r in self.guarded.items() if a in self.active_areas],
             horizon=scenario.guards.horizon,
             stale_after=scenario.guards.stale_after,
             notifier=self.notifier,
@@ -155,11 +160,7 @@ class Harness:
             return
         veh = self.vehicles.get(ev.vehicle)
         if veh is not None and veh.learn_area(ev.area, self.area_polys[ev.area]):
-            self._log(
-                "replan",
-                ev.vehicle,
-                f"planner now avoids {ev.area}; new path {_fmt_path(veh.path)}",
-            )
+            self._log("replan", ev.vehicle, f"planner now avoids {ev.area}: {_fmt_path(veh.path)}")
 
     def _log(self, kind: str, vehicle: str, message: str, command: str | None = None) -> None:
         entry: dict[str, Any] = {
@@ -290,6 +291,7 @@ class Harness:
                             self.pg.plan.commands[cid].command,
                             cid,
                         )
+                self._perceive()
                 states = [self._reading(v) for v in self.vehicles.values()]
                 tick = self.guard.tick(self.t, states)
                 self._apply(tick)
@@ -306,6 +308,22 @@ class Harness:
         finally:
             self.world.close()
         return self._result(mission_time, time.perf_counter() - wall0)
+
+    def _perceive(self) -> None:
+        """Make the areas whose time has come known to the guards and to the planners."""
+        for aid, t in sorted(self.appears.items()):
+            if aid in self.active_areas or t > self.t:
+                continue
+            self.active_areas.add(aid)
+            self.guard.add_area(AreaShape(aid, self.guarded[aid]))
+            self._log("perceived", "-", f"restricted area {aid} perceived")
+            for veh in self.vehicles.values():
+                if aid in veh.setup.ignore_areas:
+                    continue
+                if veh.learn_area(aid, self.area_polys[aid]):
+                    self._log("replan", veh.id, f"planner now avoids {aid}: {_fmt_path(veh.path)}")
+            for vid, veh in self.vehicles.items():  # already inside when perceived: not an entry
+                self.metrics[vid][aid].inside = self.area_polys[aid].contains(Point(veh.x, veh.y))
 
     def _apply(self, tick: GuardTick) -> None:
         for vid, veh in self.vehicles.items():
@@ -355,6 +373,8 @@ class Harness:
                 self.traj[vid].append((round(self.t, 3), veh.x, veh.y, veh.z, veh.speed, limited))
             here = Point(veh.x, veh.y)
             for aid, poly in self.area_polys.items():
+                if aid not in self.active_areas:
+                    continue
                 m = self.metrics[vid][aid]
                 d = poly.distance(here)
                 m.min_distance = min(m.min_distance, d)
@@ -400,6 +420,7 @@ class Harness:
             slowed=self.slowed,
             areas=self.area_rings,
             guarded=self.guarded,
+            appears=self.appears,
             objects=dict(self.objects),
             replans={v: veh.replans for v, veh in self.vehicles.items()},
             ticks=self.ticks,

@@ -72,7 +72,8 @@ def draw(res: SimResult, sc: Scenario, kinds: dict[str, str], title: str, out: P
         ax.text(
             cx,
             cy,
-            f"restricted\n{aid}",
+            f"restricted\n{aid}"
+            + (f"\n(from t={res.appears[aid]:g} s)" if res.appears.get(aid) else ""),
             color="darkred",
             ha="center",
             va="center",

@@ -48,10 +48,15 @@ class TargetArea(_Frozen):
 
 
 class RestrictedArea(_Frozen):
-    """A restricted area added by the scenario (the plan's areas are added too)."""
+    """A restricted area added by the scenario (the plan's areas are added too).
+
+    ``appears_at`` (s) is when it is perceived: before that neither the guards
+    nor the planners know it.
+    """
 
     id: str
     polygon: tuple[Point2, ...] = Field(min_length=3)
+    appears_at: Annotated[float, Field(ge=0, allow_inf_nan=False)] = 0.0
 
 
 class VehicleSetup(_Frozen):

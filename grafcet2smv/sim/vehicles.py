@@ -76,17 +76,19 @@ class Vehicle:
             self.goal_z = z
 
     def learn_area(self, area: str, poly: Polygon) -> bool:
-        """Add ``area`` to the planner's areas and replan; return True if it was new."""
+        """Add ``area`` to the planner's areas; return True if that changed the path."""
         if area in self.known_areas:
             return False
         self.known_areas[area] = poly
         goal = self.goal
-        if goal is not None:
-            self.path = list(
-                plan_path((self.x, self.y), goal, list(self.known_areas.values()), self.margin)
-            )
-            self.replans += 1
-            self.guard_speed = None
+        if goal is None:
+            return False
+        path = list(plan_path((self.x, self.y), goal, list(self.known_areas.values()), self.margin))
+        if path == self.path:
+            return False
+        self.path = path
+        self.replans += 1
+        self.guard_speed = None  # a new path comes with the command's speed again
         return True
 
     def set_guard_speed(self, speed: float) -> None:

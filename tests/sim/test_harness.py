@@ -77,3 +77,23 @@ def test_mission_follows_the_grafcet_order() -> None:
         e["time"] for e in log if e["kind"] == "dispatch" and e["command"] == "uav_takeoff"
     )
     assert 0 < takeoff - drop_done <= 0.021  # the next event after the drop's Finished
+
+
+def test_area_perceived_during_the_mission_is_guarded_from_then_on() -> None:
+    r = run("perceived")  # the UAV's planner ignores the late area: the guards must act
+    assert r.success
+    raised = [e for e in r.impending_faults if e.area == "crane"]
+    assert [(e.rule, e.time) for e in raised] == [("U1", 40.5)]
+    assert r.metrics["uav"]["crane"].entries == 0 and r.replans["uav"] == 1
+    assert any(e["kind"] == "perceived" and e["time"] == 40.5 for e in r.log)
+
+
+def test_uav_inside_a_newly_perceived_area_loiters() -> None:
+    r = run("under_uav")
+    (fault,) = r.faults
+    assert (fault.vehicle, fault.rule, fault.area, fault.time) == ("uav", "U2", "dust", 41.0)
+    assert not any(e.kind == "Fault" and e.edge == "cleared" for e in r.events)
+    assert r.metrics["uav"]["dust"].entries == 0  # it was inside when the area appeared
+    late = [p for p in r.trajectories["uav"] if p[0] >= 42.0]
+    assert late and all(p[4] == 0.0 and p[1:4] == late[0][1:4] for p in late)  # hovering in place
+    assert late[0][3] == 2.0 and not r.completed
