@@ -59,3 +59,57 @@ class SmvRun:
                 sat = ctl.sat(e)
                 out[name] = all(n in sat for n in init)
         return out
+
+
+class GalRun:
+    """An exported GAL model with its .ctl/.prop files, parsed and explored."""
+
+    def __init__(self, target: Target, queries: list[Query], assumption: str) -> None:
+        from grafcet2smv.export.gal import export_gal
+
+        from .gal_subset import explore as gal_explore
+        from .gal_subset import parse_ctl_file, parse_gal, parse_prop
+
+        self.target = target
+        self.export = export_gal(target, queries, assumption)
+        self.model = parse_gal(self.export.text)
+        self.an = analyse(target.grafcet)
+        self.seen, self.edges = gal_explore(self.model)
+        self.ctl = parse_ctl_file(self.export.companions.get(".ctl", ""))
+        self.prop = parse_prop(self.export.companions.get(".prop", "#\n"))
+
+    def stable_projections(self) -> set[Proj]:
+        out: set[Proj] = set()
+        for s in self.seen:
+            d = dict(s)
+            if d["aux_st"] == 1:
+                out |= project_state(d, self.export.backmap, self.target.grafcet, self.an.edges)
+        return out
+
+    def verdicts(self) -> dict[str, bool]:
+        """Return property name -> holds, as its-ctl/its-reach would decide (no fairness)."""
+        from .gal_subset import evaluate
+
+        def label(node: Any, e: Any) -> bool:
+            op = e[0]
+            if op == "gal":
+                return bool(evaluate(e[1], dict(node)))
+            if op == "!":
+                return not label(node, e[1])
+            if op == "&":
+                return label(node, e[1]) and label(node, e[2])
+            if op == "|":
+                return label(node, e[1]) or label(node, e[2])
+            raise AssertionError(e)
+
+        init = tuple(sorted(self.model.vars.items()))
+        checker = FairCTL(self.seen, self.edges, label)
+        out: dict[str, bool] = {}
+        ctl_props = [p for p in self.export.properties if p.file == ".ctl"]
+        assert len(ctl_props) == len(self.ctl)
+        for p, f in zip(ctl_props, self.ctl, strict=True):
+            out[p.name] = init in checker.sat(f)
+        for name, kind, e in self.prop:
+            values = [bool(evaluate(e, dict(n))) for n in self.seen]
+            out[name] = all(values) if kind == "invariant" else any(values)
+        return out
