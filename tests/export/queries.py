@@ -33,8 +33,8 @@ GRAFCET_CTL = {
 
 
 def queries_for(target: Target, plan: str | None, texts: list[str]) -> list[Query]:
-    """Return the plan's default queries (if a plan) plus the resolved ``texts``."""
-    qs = list(default_queries(target.plan_grafcet)) if target.plan_grafcet is not None else []
+    """Return the default queries of ``plan`` (None: none) plus the resolved ``texts``."""
+    qs = list(default_queries(target.plan_grafcet)) if plan is not None and target.plan_grafcet else []
     for k, text in enumerate(texts):
         qs.append(Query(f"extra{k}", resolve(parse_ctl(text), target.grafcet, target.trace), text))
     return qs
