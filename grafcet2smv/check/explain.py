@@ -62,6 +62,7 @@ class Event:
     detail: str = ""
     loop_start: bool = False
     sink: bool = False  # the event left an error sink (nothing happens)
+    held: tuple[str, ...] = ()  # commands that reported finished but whose exit could not fire
 
 
 def _situation(st: TraceState) -> Situation:
@@ -70,7 +71,9 @@ def _situation(st: TraceState) -> Situation:
 
 def _status(g: Grafcet, tm: TraceMap | None, st: TraceState) -> tuple[str, ...]:
     if tm is None:
-        return tuple(sorted(st.active)) or ("(no active step)",)
+        steps = "steps " + ", ".join(sorted(st.active)) if st.active else "no active step"
+        vals = [f"{k}={int(v) if isinstance(v, bool) else v}" for k, v in st.values]
+        return (steps, *vals)
     values = dict(st.values)
     out = []
     for veh, steps in tm.mission_steps.items():
@@ -143,12 +146,18 @@ def explain(trace: Trace, g: Grafcet, tm: TraceMap | None = None) -> list[Event]
 
         finished, started = names(left), names(entered)
         passed = tuple(c for c in started if c in finished)
+        held: tuple[str, ...] = ()
         if tm is not None:
-            shown = tuple(
-                tm.command_input[c]
-                for c in finished
-                if c in tm.command_input and inputs.get(tm.command_input[c])
+            held = tuple(
+                c
+                for c, x in tm.command_step.items()
+                if x in prev.active
+                and x in out.situation.active
+                and c not in finished
+                and inputs.get(tm.command_input[c])
             )
+            shown = tuple(tm.command_input[c] for c in (*finished, *held) if c in tm.command_input)
+            shown = tuple(n for n in shown if inputs.get(n))
         else:
             read = (
                 set().union(*(variables(g.transition_by_name[t].receptivity) for t in fired))
@@ -187,6 +196,7 @@ def explain(trace: Trace, g: Grafcet, tm: TraceMap | None = None) -> list[Event]
                 st.error,
                 detail,
                 loop,
+                held=held,
             )
         )
     return events
@@ -228,6 +238,8 @@ def render_text(trace: Trace, g: Grafcet, tm: TraceMap | None = None, indent: st
                 parts.append(", ".join(sta) + " started")
             if e.conditions:
                 parts.append(("set " if tm is not None else "") + ", ".join(e.conditions))
+            if e.held:
+                parts.append(", ".join(e.held) + " reported finished but cannot move on")
             what = "; ".join(parts) or "nothing fires"
             if e.inputs:
                 what += f"  [inputs: {', '.join(e.inputs)}]"
@@ -258,6 +270,7 @@ def to_json(trace: Trace, g: Grafcet, tm: TraceMap | None = None) -> dict[str, o
                 "started": list(e.started),
                 "passed": list(e.passed),
                 "conditions": list(e.conditions),
+                "held": list(e.held),
                 "status": list(e.status),
                 "error": e.error,
                 "detail": e.detail,

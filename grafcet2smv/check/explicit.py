@@ -365,8 +365,15 @@ def _lasso(lab: Labeller, path: ExplicitPath, p: frozenset[int]) -> None:
         assert nodes is not None
         _extend(lab, path, nodes)
         u = path.states[-1]
-        v = next(v for v in sorted(lab.gr.succ[u]) if v in comp and lab.gr.edge_masks(u, v) & bit)
-        mask = next(m for m in lab.gr.succ[u][v] if m & bit)
+        # the edge with this constraint that also satisfies most of the others still open
+        options = [
+            (bin(mask & ~covered).count("1"), -v, v, mask)
+            for v in lab.gr.succ[u]
+            if v in comp
+            for mask in lab.gr.succ[u][v]
+            if mask & bit
+        ]
+        _, _, v, mask = max(options)
         path.inputs.append(lab.gr.succ[u][v][mask])
         path.states.append(v)
     # close the cycle with at least one event

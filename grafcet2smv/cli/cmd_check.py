@@ -106,9 +106,13 @@ def check(
         typer.Option("--backend", "-b", help="embedded (default), explicit, nusmv, nuxmv, its."),
     ] = "embedded",
     assume: Annotated[
-        str,
-        typer.Option("--assume", help="commands-finish (fair paths: every command ends) or none."),
-    ] = "commands-finish",
+        str | None,
+        typer.Option(
+            "--assume",
+            help="commands-finish (fair paths: every command ends; the default for plans) or none"
+            " (the default for bare GRAFCETs).",
+        ),
+    ] = None,
     timeout: Annotated[
         float | None, typer.Option("--timeout", help="Seconds for the whole check.")
     ] = None,
@@ -123,12 +127,19 @@ def check(
     """Check CTL formulas; exit 0 all hold, 1 one is violated, 3 inconclusive or disagreement."""
     import importlib.util
 
-    from ..check.base import ASSUMPTIONS, REGISTRY, Target, get_checker
+    from ..check.base import (
+        ASSUMPTIONS,
+        COMMANDS_FINISH,
+        NO_ASSUMPTION,
+        REGISTRY,
+        Target,
+        get_checker,
+    )
     from ..errors import InputError
 
     if fmt not in FORMATS:
         raise InputError(f"--format must be text or json, not {fmt!r}")
-    if assume not in ASSUMPTIONS:
+    if assume is not None and assume not in ASSUMPTIONS:
         raise InputError(f"--assume must be one of {', '.join(ASSUMPTIONS)}, not {assume!r}")
     if backend not in REGISTRY:
         raise InputError(f"unknown backend {backend!r}; known: {', '.join(REGISTRY)}")
@@ -148,6 +159,10 @@ def check(
         if loaded.plan_grafcet is not None
         else Target(loaded.grafcet)
     )
+    if assume is None:
+        assume = COMMANDS_FINISH if target.trace is not None else NO_ASSUMPTION
+    elif assume == COMMANDS_FINISH and target.trace is None:
+        warn("a bare GRAFCET has no commands: --assume commands-finish adds no constraint")
     queries = parse_queries(ctl, target)
     disagreements: list[str] = []
     if others:

@@ -11,6 +11,7 @@ from ..verdict import Result, Status, Trace
 from .bdd import BACKEND
 from .clock import Clock, Timeout
 from .encoding import EncodingError, encode
+from .event import STRATEGIES
 from .fixpoint import Evaluator
 from .model import SymbolicModel, build_model
 from .witness import Path, Witnesses
@@ -34,9 +35,15 @@ class EmbeddedChecker:
         }
     )
 
-    def __init__(self, *, reachability: bool = True, traces: bool = True) -> None:
+    def __init__(
+        self, *, reachability: bool = True, traces: bool = True, strategy: str = "linear"
+    ) -> None:
+        """Options: restrict to reachable states, build traces, transient-evolution strategy."""
+        if strategy not in STRATEGIES:
+            raise ValueError(f"unknown strategy {strategy!r}; known: {', '.join(STRATEGIES)}")
         self.reachability = reachability
         self.traces = traces
+        self.strategy = strategy
 
     def available(self) -> Availability:
         """Return found: the checker is in-process; the version names the BDD package."""
@@ -58,7 +65,7 @@ class EmbeddedChecker:
         ev: Evaluator | None = None
         try:
             enc = encode(target.grafcet)
-            model = build_model(enc, justice, clock)
+            model = build_model(enc, justice, clock, self.strategy)
             universe = model.reachable() if self.reachability else enc.bdd.true
             ev = Evaluator(model, universe)
         except EncodingError as exc:
@@ -105,13 +112,13 @@ class EmbeddedChecker:
         init = _assignment(enc)
         holds = bool(ev.bdd.let(init, sat) == ev.bdd.true)
         status = Status.HOLDS if holds else Status.VIOLATED
-        trace = None
+        trace, note = None, ""
         if self.traces:
             universal = s.is_universal_top(q.formula)
             if status is Status.VIOLATED and universal:
-                trace = self._trace(ev, init, s.Not(q.formula), "counterexample")
+                trace, note = self._trace(ev, init, s.Not(q.formula), "counterexample")
             elif status is Status.HOLDS and not universal:
-                trace = self._trace(ev, init, q.formula, "witness")
+                trace, note = self._trace(ev, init, q.formula, "witness")
         return Result(
             property=q.id,
             formula=q.text or s.to_text(q.formula),
@@ -121,16 +128,22 @@ class EmbeddedChecker:
             time_s=time.monotonic() - t0,
             states=states,
             trace=trace,
-            extra={"micro_step_compositions": ev.model.evolution.iterations},
+            message=note,
+            extra={"micro_step_iterations": ev.model.evolution.iterations},
         )
 
-    def _trace(self, ev: Evaluator, init: dict[str, bool], f: s.Formula, kind: str) -> Trace:
+    def _trace(
+        self, ev: Evaluator, init: dict[str, bool], f: s.Formula, kind: str
+    ) -> tuple[Trace | None, str]:
         w = Witnesses(ev)
         path = Path(init)
-        w.explain(path, f)
+        try:
+            w.explain(path, f)
+        except Timeout:
+            return None, "the verdict is final; its trace was cut short by the timeout"
         enc = ev.model.enc
         states = [enc.decode(init)] + [enc.decode(st, ins) for ins, st in path.steps]
-        return Trace(kind, tuple(states), path.loop_start)
+        return Trace(kind, tuple(states), path.loop_start), ""
 
     @staticmethod
     def _result(

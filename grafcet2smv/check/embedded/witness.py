@@ -108,16 +108,26 @@ class Witnesses:
         while True:
             m.clock.tick()
             for k in range(len(m.justice)):
-                states = path.states()
-                taken = [(path.steps[i][0], states[i]) for i in range(cycle_start, len(path.steps))]
-                if any(self.holds({**st, **ins}, m.justice[k]) for ins, st in taken):
+                todo = self._uncovered(path, cycle_start)
+                if k not in todo:
                     continue
                 if not self.walk(path, Z, targets[k]):
                     raise AssertionError("fair EG witness: a justice target is unreachable")
-                step = self.step_into(path.last, Z, m.justice[k])
+                todo = self._uncovered(path, cycle_start)
+                every = ev.bdd.true
+                for j in todo:
+                    every &= m.justice[j]
+                # one event for all constraints still open, if there is one; else for k alone
+                step = self.step_into(path.last, Z, every) or self.step_into(
+                    path.last, Z, m.justice[k]
+                )
                 assert step is not None
                 path.steps.append(step)
-            goal = ev.bdd.cube(path.states()[cycle_start])
+            states = path.states()
+            if len(path.steps) > cycle_start and states[-1] == states[cycle_start]:
+                path.loop_start = cycle_start
+                return
+            goal = ev.bdd.cube(states[cycle_start])
             back = self.rings(Z, goal)[-1]
             step = self.step_into(path.last, back)
             if step is not None:
@@ -125,10 +135,20 @@ class Witnesses:
                 self.walk(path, Z, goal)
                 path.loop_start = cycle_start
                 return
-            step = self.step_into(path.last, Z)
-            assert step is not None, "a state of EG p without a successor in EG p"
-            path.steps.append(step)
+            if len(path.steps) == cycle_start:  # move on, so that the restart makes progress
+                step = self.step_into(path.last, Z)
+                assert step is not None, "a state of EG p without a successor in EG p"
+                path.steps.append(step)
             cycle_start = len(path.steps)
+
+    def _uncovered(self, path: Path, start: int) -> list[int]:
+        """Return the justice constraints no event of ``path`` since state ``start`` satisfies."""
+        m = self.ev.model
+        states = path.states()
+        events = [({**states[i], **path.steps[i][0]}) for i in range(start, len(path.steps))]
+        return [
+            k for k in range(len(m.justice)) if not any(self.holds(e, m.justice[k]) for e in events)
+        ]
 
     def explain(self, path: Path, f: s.Formula, depth: int = 0) -> None:
         """Extend ``path`` so that it shows why ``f`` holds at its last state (existential parts only)."""
