@@ -19,18 +19,16 @@ from typing import Any
 
 from shapely.geometry import Point, Polygon
 
-from ..plan.model import Command
 from ..runtime.facts import AreaShape, VehicleState
 from ..runtime.guard import Guard, GuardTick
 from ..runtime.notify import RISING, Event, Notifier
 from ..runtime.syntax import RuleSet
 from ..transform.plan_to_grafcet import PlanGrafcet
+from .commands import Cargo, command_done, start_command
 from .mission import MissionRunner
 from .scenario import Scenario
 from .vehicles import Vehicle
 
-REACH = 0.6  # metres (x/y) within which a vehicle can grab an object
-MOTION = ("driveTo", "flyTo", "moveTo", "goTo")
 RECORD_EVERY = 5.0  # seconds between recorded ticks when nothing changes
 
 
@@ -132,11 +130,10 @@ class Harness:
             notifier=self.notifier,
         )
         self.mission = MissionRunner(pg)
-        self.objects = {
-            o.id: (o.position[0], o.position[1], o.size[2] / 2) for o in scenario.objects
-        }
-        self.half_height = {o.id: o.size[2] / 2 for o in scenario.objects}
-        self.carried_by: dict[str, str] = {}
+        self.cargo = Cargo(
+            {o.id: (o.position[0], o.position[1], o.size[2] / 2) for o in scenario.objects},
+            {o.id: o.size[2] / 2 for o in scenario.objects},
+        )
         self.running: dict[str, float] = {}  # command -> start time
         self.t = 0.0
         self.log: list[dict[str, Any]] = []
@@ -182,63 +179,14 @@ class Harness:
         veh = self._vehicle_of(cid)
         self.running[cid] = self.t
         self._log("dispatch", veh.id, f"{cmd.command} {cmd.params or ''}".strip(), cid)
-        if cmd.command in MOTION and cmd.target is not None:
-            veh.go_to(cmd.target, cmd.number("vel") or 1.0, cmd.number("pos_z"))
-        elif cmd.command == "takeOff":
-            veh.goal_z = cmd.number("pos_z") or veh.setup.cruise_altitude
-        elif cmd.command == "land":
-            veh.goal_z = 0.0
-        elif cmd.command == "stop":
-            veh.stop()
+        start_command(cmd, veh)
 
-    def _progress(self, cid: str) -> bool:
+    def _done(self, cid: str) -> bool:
         cmd = self.pg.plan.commands[cid]
-        veh = self._vehicle_of(cid)
         elapsed = self.t - self.running[cid]
-        name = cmd.command
-        if name in MOTION and cmd.target is not None:
-            return veh.arrived
-        if name in ("takeOff", "land"):
-            return veh.goal_z is not None and abs(veh.z - veh.goal_z) < 1e-6
-        if name == "stop":
-            return veh.speed < 1e-6
-        if name == "grab":
-            return self._grab(cmd, veh, elapsed)
-        if name == "drop":
-            return self._drop(cmd, veh, elapsed)
-        if name in ("wait", "loiter"):
-            return elapsed >= (cmd.number("duration") or 1.0)
-        if name != "start":
-            self._log("warning", veh.id, f"unknown command {name}: treated as done", cid)
-        return True
-
-    def _grab(self, cmd: Command, veh: Vehicle, elapsed: float) -> bool:
-        obj = cmd.object or next(iter(self.objects), None)
-        if obj is None or obj not in self.objects:
-            return False
-        ox, oy, _ = self.objects[obj]
-        if math.hypot(ox - veh.x, oy - veh.y) > REACH or self.carried_by.get(obj) not in (
-            None,
-            veh.id,
-        ):
-            return False
-        if elapsed < self.sc.timing.grab_time:
-            return False
-        self.carried_by[obj] = veh.id
-        self._log("grab", veh.id, f"grabbed {obj}", cmd.id)
-        return True
-
-    def _drop(self, cmd: Command, veh: Vehicle, elapsed: float) -> bool:
-        if elapsed < self.sc.timing.grab_time:
-            return False
-        obj = cmd.object or next((o for o, v in self.carried_by.items() if v == veh.id), None)
-        if obj is not None and self.carried_by.get(obj) == veh.id:
-            del self.carried_by[obj]
-            self.objects[obj] = (veh.x, veh.y, self.half_height[obj])
-            self._log("drop", veh.id, f"dropped {obj} at ({veh.x:.2f}, {veh.y:.2f})", cmd.id)
-        else:
-            self._log("warning", veh.id, f"drop: not carrying {obj}", cmd.id)
-        return True
+        return command_done(
+            cmd, self._vehicle_of(cid), elapsed, self.cargo, self.sc.timing.grab_time, self._log
+        )
 
     # -- sensing
     def _reading(self, veh: Vehicle) -> VehicleState:
@@ -253,9 +201,8 @@ class Harness:
                     return VehicleState(
                         veh.id, veh.kind, (math.nan, math.nan, math.nan), stamp=self.t
                     )
-                return self.last_reading.get(
-                    veh.id, good
-                )  # stale: the last good reading, old stamp
+                # stale: the last good reading, with its old stamp
+                return self.last_reading.get(veh.id, good)
         self.last_reading[veh.id] = good
         return good
 
@@ -282,7 +229,7 @@ class Harness:
                     mission_time = self.t
                     break
                 for cid in list(self.running):
-                    if self._progress(cid):
+                    if self._done(cid):
                         del self.running[cid]
                         self.mission.finish(cid)
                         self._log(
@@ -299,7 +246,7 @@ class Harness:
                     self._record(tick)
                 for veh in self.vehicles.values():
                     veh.step(dt)
-                self._carry()
+                self.cargo.follow(self.vehicles)
                 self._measure(dt, n)
                 if self.opt.gui and self.opt.realtime:
                     time.sleep(dt)
@@ -356,12 +303,6 @@ class Harness:
             self._last_recorded = self.t
         self._prev_tick, self._prev_sig = tick, sig
 
-    def _carry(self) -> None:
-        for obj, vid in self.carried_by.items():
-            v = self.vehicles[vid]
-            z = v.z - 0.3 if v.kind == "UAV" else 0.3 + self.half_height[obj]
-            self.objects[obj] = (v.x, v.y, max(z, self.half_height[obj]))
-
     def _measure(self, dt: float, n: int) -> None:
         w = self.world
         for vid, veh in self.vehicles.items():
@@ -387,7 +328,7 @@ class Harness:
                 m.inside = inside
                 if d < 0.6 and aid in w.pylons and veh.z < 1.0:
                     m.pylon_contacts = max(m.pylon_contacts, w.touching_pylons(vid, aid))
-        for obj, (x, y, z) in self.objects.items():
+        for obj, (x, y, z) in self.cargo.positions.items():
             w.set_pose(obj, x, y, z)
 
     def _result(self, mission_time: float | None, wall: float) -> SimResult:
@@ -397,8 +338,8 @@ class Harness:
         if tgt is not None:
             poly = Polygon(tgt.polygon)
             for obj in tgt.objects:
-                x, y, _ = self.objects.get(obj, (math.inf, math.inf, 0))
-                if obj in self.carried_by or not poly.contains(Point(x, y)):
+                x, y, _ = self.cargo.positions.get(obj, (math.inf, math.inf, 0))
+                if obj in self.cargo.carried_by or not poly.contains(Point(x, y)):
                     delivered = False
         if not completed and self.mission.error is None:
             self._log("timeout", "-", f"missions not ended after {self.sc.timing.max_time:g} s")
@@ -421,7 +362,7 @@ class Harness:
             areas=self.area_rings,
             guarded=self.guarded,
             appears=self.appears,
-            objects=dict(self.objects),
+            objects=dict(self.cargo.positions),
             replans={v: veh.replans for v, veh in self.vehicles.items()},
             ticks=self.ticks,
         )

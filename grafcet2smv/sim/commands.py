@@ -1,0 +1,98 @@
+"""Return how the simulated vehicles execute plan commands and carry objects.
+
+``start_command`` acts when a command's step becomes active; ``command_done``
+says, every tick, whether the command has finished (its ``<id>Finished`` input
+then rises): a motion command when the waypoint is reached, takeOff/land at the
+altitude, grab/drop after ``grab_time`` with the object within reach.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+from ..plan.model import Command
+from .vehicles import Vehicle
+
+REACH = 0.6  # metres (x/y) within which a vehicle can grab an object
+MOTION = ("driveTo", "flyTo", "moveTo", "goTo")
+Log = Callable[[str, str, str, str], None]  # kind, vehicle, message, command
+
+
+@dataclass
+class Cargo:
+    """The movable objects: where they are and who carries them."""
+
+    positions: dict[str, tuple[float, float, float]]
+    half_height: dict[str, float]
+    carried_by: dict[str, str] = field(default_factory=dict)
+
+    def follow(self, vehicles: dict[str, Vehicle]) -> None:
+        """Move every carried object with its carrier (under a UAV, on top of a UGV)."""
+        for obj, vid in self.carried_by.items():
+            v = vehicles[vid]
+            h = self.half_height[obj]
+            z = v.z - 0.3 if v.kind == "UAV" else 0.3 + h
+            self.positions[obj] = (v.x, v.y, max(z, h))
+
+
+def start_command(cmd: Command, veh: Vehicle) -> None:
+    """Start ``cmd`` on ``veh``."""
+    if cmd.command in MOTION and cmd.target is not None:
+        veh.go_to(cmd.target, cmd.number("vel") or 1.0, cmd.number("pos_z"))
+    elif cmd.command == "takeOff":
+        veh.goal_z = cmd.number("pos_z") or veh.setup.cruise_altitude
+    elif cmd.command == "land":
+        veh.goal_z = 0.0
+    elif cmd.command == "stop":
+        veh.stop()
+
+
+def command_done(
+    cmd: Command, veh: Vehicle, elapsed: float, cargo: Cargo, grab_time: float, log: Log
+) -> bool:
+    """Return True when ``cmd``, running on ``veh`` for ``elapsed`` seconds, has finished."""
+    name = cmd.command
+    if name in MOTION and cmd.target is not None:
+        return veh.arrived
+    if name in ("takeOff", "land"):
+        return veh.goal_z is not None and abs(veh.z - veh.goal_z) < 1e-6
+    if name == "stop":
+        return veh.speed < 1e-6
+    if name == "grab":
+        return elapsed >= grab_time and _grab(cmd, veh, cargo, log)
+    if name == "drop":
+        return elapsed >= grab_time and _drop(cmd, veh, cargo, log)
+    if name in ("wait", "loiter"):
+        return elapsed >= (cmd.number("duration") or 1.0)
+    if name != "start":
+        log("warning", veh.id, f"unknown command {name}: treated as done", cmd.id)
+    return True
+
+
+def _grab(cmd: Command, veh: Vehicle, cargo: Cargo, log: Log) -> bool:
+    obj = cmd.object or next(iter(cargo.positions), None)
+    if obj is None or obj not in cargo.positions:
+        return False
+    ox, oy, _ = cargo.positions[obj]
+    if math.hypot(ox - veh.x, oy - veh.y) > REACH or cargo.carried_by.get(obj) not in (
+        None,
+        veh.id,
+    ):
+        return False
+    cargo.carried_by[obj] = veh.id
+    log("grab", veh.id, f"grabbed {obj}", cmd.id)
+    return True
+
+
+def _drop(cmd: Command, veh: Vehicle, cargo: Cargo, log: Log) -> bool:
+    mine = [o for o, v in cargo.carried_by.items() if v == veh.id]
+    obj = cmd.object or (mine[0] if mine else None)
+    if obj is not None and obj in mine:
+        del cargo.carried_by[obj]
+        cargo.positions[obj] = (veh.x, veh.y, cargo.half_height[obj])
+        log("drop", veh.id, f"dropped {obj} at ({veh.x:.2f}, {veh.y:.2f})", cmd.id)
+    else:
+        log("warning", veh.id, f"drop: not carrying {obj}", cmd.id)
+    return True
