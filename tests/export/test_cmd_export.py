@@ -1,0 +1,97 @@
+"""``grafcet2smv export``: files, companions, refusals and bad input (exit codes, one-line errors)."""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+import pytest
+
+from grafcet2smv.cli.main import main
+from grafcet2smv.grafcet.io import grafcet_to_json
+
+from .models import GRAFCETS, PLANS, ROOT
+
+HANDOVER = str(PLANS["handover"])
+
+
+def test_smv_with_default_property_set(tmp_path: Path) -> None:
+    out = tmp_path / "h.smv"
+    assert main(["export", HANDOVER, "--to", "smv", "-o", str(out)]) == 0
+    text = out.read_text()
+    assert text.startswith("-- GRAFCET") and "CTLSPEC NAME" in text and "INVARSPEC NAME" in text
+    assert "FAIRNESS" in text
+
+
+def test_gal_companions_beside_the_model(tmp_path: Path) -> None:
+    out = tmp_path / "h.gal"
+    assert main(["export", HANDOVER, "--to", "gal", "-o", str(out), "--backmap", str(tmp_path / "map.json")]) == 0
+    assert (tmp_path / "h.ctl").read_text().startswith("#")
+    assert (tmp_path / "h.prop").read_text().splitlines()[1].startswith("property ")
+    bm = json.loads((tmp_path / "map.json").read_text())
+    assert bm["x_15"] == {"kind": "step", "name": "15", "vehicle": "ugv", "command": "ugv_drop"}
+    assert bm["i_ugv_dropFinished"]["role"] == "finished"
+
+
+def test_pnml_companions_and_refusal_warning(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "h.pnml"
+    code = main(["export", HANDOVER, "--to", "pnml", "-o", str(out), "--ctl", "EF ugv_dropDone",
+                 "--ctl", "EX active(ugv_start)"])
+    assert code == 0
+    assert (tmp_path / "h.ReachabilityCardinality.xml").exists()
+    assert "not exported to pnml: next-time operators" in capsys.readouterr().err
+
+
+def test_every_property_refused_is_an_error(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    code = main(["export", HANDOVER, "--to", "pnml", "-o", str(tmp_path / "h.pnml"), "--ctl", "EX active(ugv_start)"])
+    err = capsys.readouterr().err
+    assert code == 2 and "every requested property was refused" in err and "Traceback" not in err
+    assert not (tmp_path / "h.pnml").exists()
+
+
+def test_gal_refuses_fair_liveness_under_commands_finish(capsys: pytest.CaptureFixture[str]) -> None:
+    code = main(["export", HANDOVER, "--to", "gal", "--ctl", "AF ended(ugv)"])
+    assert code == 2 and "no fairness" in capsys.readouterr().err
+    assert main(["export", HANDOVER, "--to", "gal", "--ctl", "AF ended(ugv)", "--assume", "none"]) == 0
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--to", "dot"], "--to must be one of smv, gal, pnml"),
+        (["--to", "smv", "--assume", "sometimes"], "--assume must be one of"),
+        (["--to", "smv", "--ctl", "AG active(nope)"], "unknown command 'nope'"),
+        (["--to", "smv", "--property", "no-such-pattern"], "no such property pattern"),
+        (["--to", "smv", "--flavour", "spin"], "unknown SMV flavour"),
+        (["--to", "smv", "--templates", "/nonexistent"], "not a folder"),
+    ],
+)
+def test_bad_input_exits_2_with_one_line(args: list[str], message: str, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["export", HANDOVER, *args]) == 2
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err
+
+
+def test_missing_file(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["export", "/nonexistent/plan.json", "--to", "smv"]) == 2
+    assert "Traceback" not in capsys.readouterr().err
+
+
+def test_user_templates(tmp_path: Path) -> None:
+    folder = tmp_path / "tpl"
+    shutil.copytree(ROOT / "templates", folder)
+    smv = folder / "smv" / "model.smv.j2"
+    smv.write_text("-- my site header\n" + smv.read_text())
+    out = tmp_path / "h.smv"
+    assert main(["export", HANDOVER, "--to", "smv", "-o", str(out), "--templates", str(folder)]) == 0
+    assert out.read_text().startswith("-- my site header\n-- GRAFCET")
+
+
+def test_bare_grafcet_model(tmp_path: Path) -> None:
+    model = tmp_path / "conflict.grafcet.json"
+    model.write_text(grafcet_to_json(GRAFCETS["conflict"]()))
+    out = tmp_path / "c.smv"
+    assert main(["export", str(model), "--to", "smv", "-o", str(out), "--ctl", "AG !error"]) == 0
+    assert "aux_conflict_now" in out.read_text()
+    assert main(["export", str(model), "--to", "pnml", "-o", str(tmp_path / "c.pnml")]) == 2
