@@ -1,4 +1,4 @@
-"""Time each available checker on generated plans with the default kind of properties; print a table.
+"""Time each available checker on generated plans with the default properties; print a table.
 
     .venv/bin/python bench/checkers.py                      # the standard sizes
     .venv/bin/python bench/checkers.py --sizes 8x20 12x20 --backends embedded
@@ -75,6 +75,12 @@ def run(backend: str, pg: PlanGrafcet, timeout: float) -> tuple[float, str, int 
     return dt, summary, next((r.states for r in rs if r.states is not None), None)
 
 
+def row(label: str, props: int, backend: str, dt: float, states: int | None, summary: str) -> str:
+    """Return one line of the table."""
+    shown = "-" if states is None else f"{states:.3g}" if states >= 10**7 else str(states)
+    return f"{label:<14}{props:>6}{backend:>10}{dt:>10.2f}{shown:>14}  {summary}"
+
+
 def available(names: list[str]) -> list[str]:
     out = []
     for n in names:
@@ -116,18 +122,14 @@ def main(argv: list[str] | None = None) -> int:
     for label, pg in rows:
         for b in backends:
             dt, summary, states = run(b, pg, args.timeout)
-            print(
-                f"{label:<14}{len(queries_of(pg)):>6}{b:>10}{dt:>10.2f}{states if states is not None else '-':>14}  {summary}"
-            )
+            print(row(label, len(queries_of(pg)), b, dt, states, summary))
             sys.stdout.flush()
     if args.largest is not None:
         n = 8
         while True:
             pg = plan_of(generate(n, 20))
             dt, summary, states = run("embedded", pg, args.largest)
-            print(
-                f"{f'{n}x20':<14}{len(queries_of(pg)):>6}{'embedded':>10}{dt:>10.2f}{states or '-':>14}  {summary}"
-            )
+            print(row(f"{n}x20", len(queries_of(pg)), "embedded", dt, states, summary))
             sys.stdout.flush()
             if dt > args.largest or "TIMEOUT" in summary:
                 break

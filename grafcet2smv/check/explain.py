@@ -13,7 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ..ctl import syntax as s
-from ..grafcet.expr import variables
+from ..grafcet.expr import Value, variables
 from ..grafcet.model import Grafcet
 from ..grafcet.semantics import Situation, event, uses_edges
 from ..transform.plan_to_grafcet import TraceMap
@@ -21,7 +21,7 @@ from .verdict import Trace, TraceState
 
 
 def existential_form(f: s.Formula) -> s.Formula:
-    """Return ``f`` with a top negation or implication pushed inwards, to an existential form where possible."""
+    """Return ``f`` with a top negation or implication pushed inwards (existential if possible)."""
     if isinstance(f, s.Implies):
         return s.Or(s.Not(f.left), f.right)
     if not isinstance(f, s.Not):
@@ -71,9 +71,9 @@ def _situation(st: TraceState) -> Situation:
 
 def _status(g: Grafcet, tm: TraceMap | None, st: TraceState) -> tuple[str, ...]:
     if tm is None:
-        steps = "steps " + ", ".join(sorted(st.active)) if st.active else "no active step"
+        where = "steps " + ", ".join(sorted(st.active)) if st.active else "no active step"
         vals = [f"{k}={int(v) if isinstance(v, bool) else v}" for k, v in st.values]
-        return (steps, *vals)
+        return (where, *vals)
     values = dict(st.values)
     out = []
     for veh, steps in tm.mission_steps.items():
@@ -127,9 +127,9 @@ def explain(trace: Trace, g: Grafcet, tm: TraceMap | None = None) -> list[Event]
                 )
             )
             continue
-        inputs = {v.name: False for v in g.inputs}
+        inputs: dict[str, Value] = {v.name: False for v in g.inputs}
         inputs.update(dict(st.inputs))
-        previous = {v.name: False for v in g.inputs}
+        previous: dict[str, Value] = {v.name: False for v in g.inputs}
         previous.update(dict(prev.inputs))
         out = event(g, _situation(prev), inputs, previous if edges else None)
         left = [x for f in out.firings for x in f.deactivated]
@@ -203,7 +203,7 @@ def explain(trace: Trace, g: Grafcet, tm: TraceMap | None = None) -> list[Event]
 
 
 def replay_problems(trace: Trace, g: Grafcet) -> list[str]:
-    """Return the events of ``trace`` that the reference semantics does not reproduce (empty if it is valid)."""
+    """Return the events of ``trace`` that the reference semantics does not reproduce."""
     return [
         f"event {e.index}: {e.detail}"
         for e in explain(trace, g)
@@ -247,7 +247,8 @@ def render_text(trace: Trace, g: Grafcet, tm: TraceMap | None = None, indent: st
         lines.append(f"{indent}     now: {' | '.join(e.status)}")
         if e.error:
             lines.append(
-                f"{indent}     ERROR ({e.error}){': ' + e.detail if e.detail and not e.sink else ''}"
+                f"{indent}     ERROR ({e.error})"
+                + (f": {e.detail}" if e.detail and not e.sink else "")
             )
         elif e.detail and e.index > 0:
             lines.append(f"{indent}     note: {e.detail}")

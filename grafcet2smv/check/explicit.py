@@ -1,4 +1,4 @@
-"""Return the explicit reference checker: breadth-first search over stable situations, CTL by labelling.
+"""Return the explicit reference checker: breadth-first search over stable situations, labelling.
 
 The Kripke structure is built with the reference semantics
 (``grafcet.semantics.successor``), one event per input vector. Only the inputs
@@ -160,15 +160,15 @@ def build_graph(
                 nxt.situation, nxt.error, tuple(kv for kv in nxt.last_inputs if kv[0] in edges)
             )
             known = nxt in index
-            v = add(nxt)
+            w = add(nxt)
             if not known:
-                queue.append(v)
+                queue.append(w)
             mask = 0
             for k, j in enumerate(justice):
                 if j.step not in st.situation.active or inputs[j.input]:
                     mask |= 1 << k
-            gr.succ[u].setdefault(v, {}).setdefault(mask, tuple(inputs.items()))
-            gr.pred[v].add(u)
+            gr.succ[u].setdefault(w, {}).setdefault(mask, tuple(inputs.items()))
+            gr.pred[w].add(u)
     return gr
 
 
@@ -227,7 +227,7 @@ class Labeller:
         return out
 
     def eg(self, p: frozenset[int]) -> frozenset[int]:
-        """Return fair EG p: the p-states from which a fair SCC of the p-subgraph is reachable in p."""
+        """Return fair EG p: the p-states from which a fair SCC of the p-subgraph is reachable."""
         core = set().union(*self.fair_sccs(p)) if p else set()
         out = set(core)
         work = deque(out)
@@ -308,7 +308,7 @@ class ExplicitPath:
 def _bfs(
     lab: Labeller, start: int, through: frozenset[int], goal: set[int] | frozenset[int]
 ) -> list[int] | None:
-    """Return a shortest path from ``start`` to ``goal`` through ``through`` states (start included)."""
+    """Return a shortest path from ``start`` to ``goal`` through ``through`` (start included)."""
     if start in goal:
         return [start]
     parent = {start: start}
@@ -449,7 +449,7 @@ def to_trace(gr: Graph, path: ExplicitPath, kind: str) -> Trace:
 
 
 class ExplicitChecker:
-    """The reference checker: explicit states from grafcet.semantics, textbook fair-CTL labelling."""
+    """The reference checker: explicit states from grafcet.semantics, fair-CTL labelling."""
 
     name = NAME
     capabilities = frozenset(

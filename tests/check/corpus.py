@@ -1,4 +1,4 @@
-"""The conformance corpus: named cases (model, formula, assumption, expected verdict) for every backend.
+"""The conformance corpus: named cases (model, formula, assumption, expected verdict).
 
 Every expected verdict below was derived by hand, by reasoning on the model
 with docs/semantics.md (the reasoning is in the comment next to each case) —
@@ -22,7 +22,7 @@ CF, NONE = COMMANDS_FINISH, NO_ASSUMPTION
 
 @dataclass(frozen=True)
 class Case:
-    """One conformance case: on ``model`` (a file in tests/data/check), ``formula`` gives ``expected``."""
+    """One case: on ``model`` (a file in tests/data/check), ``formula`` gives ``expected``."""
 
     name: str
     model: str
@@ -106,7 +106,8 @@ CASES: tuple[Case, ...] = (
         "mini_handover.json",
         "AG (active(u_move) -> AF done(u_move))",
         H,
-        "justice on u_move's step: u_moveFinished infinitely often while it is active fires its exit",
+        "justice on u_move's step: u_moveFinished infinitely often while it is active "
+        "fires its exit",
     ),
     C(
         "handover-response-none",
@@ -215,7 +216,8 @@ CASES: tuple[Case, ...] = (
         "mini_handover.json",
         "AG !error",
         H,
-        "a plan only ever writes 1 to its condition variables: no conflict, and chains cannot cycle",
+        "a plan only ever writes 1 to its condition variables: no conflict, and chains "
+        "cannot cycle",
     ),
     C(
         "handover-output",
@@ -350,7 +352,8 @@ CASES: tuple[Case, ...] = (
         "transient.grafcet.json",
         "AG EF X1",
         V,
-        "from the stable 3, a and b true cycle 3 -> 1 -> 2 -> 3: the unstable sink keeps X3 forever",
+        "from the stable 3, a and b true cycle 3 -> 1 -> 2 -> 3: the unstable sink keeps "
+        "X3 forever",
     ),
     C(
         "transient-back",
@@ -422,7 +425,8 @@ CASES: tuple[Case, ...] = (
         "two stored actions writing the same value are not a conflict",
     ),
     C("agree-written", "agree.grafcet.json", "EF (v & X2 & X3)", H, "a true: {2, 3} with v = 1"),
-    # --- counter.grafcet.json: n in 0..2, init 0; 1 -t1(a)-> 2 (on activation n := n + 1) -t2(b)-> 1;
+    # --- counter.grafcet.json: n in 0..2, init 0;
+    #     1 -t1(a)-> 2 (on activation n := n + 1) -t2(b)-> 1;
     #     output o while 1 is active and n = 2
     C(
         "counter-reach-2",

@@ -1,4 +1,4 @@
-"""Property-based tests: the embedded checker agrees with the explicit reference on random models."""
+"""Property-based tests: the embedded checker agrees with the explicit one on random models."""
 
 from __future__ import annotations
 
@@ -47,7 +47,7 @@ SETTINGS = settings(
 
 @st.composite
 def plans(draw: st.DrawFn) -> Plan:
-    """Return a random plan: 2-3 vehicles, 1-4 commands each (7 at most), random conditions (cycles too)."""
+    """Return a random plan: 2-3 vehicles, 1-4 commands each (7 at most), random conditions."""
     n = draw(st.integers(2, 3))
     sizes = draw(
         st.lists(st.integers(1, 4), min_size=n, max_size=n).filter(lambda xs: sum(xs) <= 7)

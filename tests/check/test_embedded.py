@@ -10,8 +10,8 @@ from grafcet2smv.check.explain import replay_problems
 from grafcet2smv.check.verdict import Status
 from grafcet2smv.ctl.parser import parse_ctl
 from grafcet2smv.ctl.resolve import resolve
-from grafcet2smv.grafcet.model import Grafcet, IntRange, Step, Transition, VarDecl, VarKind
 from grafcet2smv.grafcet.expr import Cmp, IntConst, IntVar
+from grafcet2smv.grafcet.model import Grafcet, IntRange, Step, Transition, VarDecl, VarKind
 from tests.check.corpus import CASES, groups, query, target
 
 

@@ -1,4 +1,4 @@
-"""Return the embedded symbolic checker: fair CTL on BDDs of a GRAFCET's event semantics (the default backend)."""
+"""Return the embedded symbolic checker (the default backend): fair CTL on BDDs."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ from ..base import COMMANDS_FINISH, Availability, Capability, Query, Target, jus
 from ..verdict import Result, Status, Trace
 from .bdd import BACKEND
 from .clock import Clock, Timeout
-from .encoding import EncodingError, encode
+from .encoding import Encoding, EncodingError, encode
 from .event import STRATEGIES
 from .fixpoint import Evaluator
 from .model import SymbolicModel, build_model
@@ -165,7 +165,7 @@ class EmbeddedChecker:
         )
 
 
-def _assignment(enc):  # type: ignore[no-untyped-def]
+def _assignment(enc: Encoding) -> dict[str, bool]:
     """Return the initial state as a full assignment of the state bits."""
     bdd = enc.bdd
     u = enc.initial

@@ -184,7 +184,7 @@ class Encoding:
     def decode(
         self, assignment: Mapping[str, bool], inputs: Mapping[str, bool] | None = None
     ) -> TraceState:
-        """Return the trace state of a concrete assignment of the state bits (and the event's inputs)."""
+        """Return the trace state of an assignment of the state bits (and of the event's inputs)."""
         g = self.grafcet
         active = frozenset(s for s, b in self.steps.items() if assignment.get(b, False))
         values: list[tuple[str, bool | int]] = []
@@ -215,7 +215,7 @@ class Encoding:
 
 
 def _order(g: Grafcet) -> list[tuple[str, str]]:
-    """Return (kind, name) in BDD order: each step, then what it writes, then what its exits read."""
+    """Return (kind, name) in BDD order: each step, what it writes, what its exits read."""
     placed: set[tuple[str, str]] = set()
     order: list[tuple[str, str]] = []
     edges = {n for t in g.transitions for n in edge_inputs(t.receptivity)} | {

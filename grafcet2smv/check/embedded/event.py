@@ -130,7 +130,7 @@ def compose(enc: Encoding, f: Vector, g: Vector) -> Vector:
 
 @dataclass(frozen=True)
 class Evolution:
-    """The end of the transient evolution of every (state, inputs): situation and error predicates."""
+    """The end of the transient evolution of every (state, inputs): situation and errors."""
 
     result: Vector
     error: Node  # a conflict or range error occurred

@@ -21,7 +21,7 @@ from .event import Evolution, Vector, event_function
 
 @dataclass
 class SymbolicModel:
-    """The event function F*, the justice constraints J_k(s, i) and (once computed) the reachable states."""
+    """The event function F*, the justice constraints J_k(s, i), and the reachable states."""
 
     enc: Encoding
     F: Vector

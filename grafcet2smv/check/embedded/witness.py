@@ -13,6 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from ...ctl import syntax as s
+from ..explain import existential_form
 from .bdd import Node
 from .fixpoint import Evaluator
 
@@ -22,7 +23,7 @@ Step = tuple[dict[str, bool], State]  # (inputs of the event, state it leads to)
 
 @dataclass
 class Path:
-    """A path from a start state: the events taken and the states reached; a loop start if a lasso."""
+    """A path from a start state: the events taken, the states reached, a loop start (lasso)."""
 
     start: State
     steps: list[Step] = field(default_factory=list)
@@ -56,7 +57,7 @@ class Witnesses:
         return hit
 
     def step_into(self, st: State, target: Node, constraint: Node | None = None) -> Step | None:
-        """Return an event from ``st`` into ``target`` (satisfying ``constraint`` on the event), if any."""
+        """Return an event from ``st`` into ``target`` (satisfying ``constraint``), if any."""
         bdd = self.ev.bdd
         fc = self._after_at(st)
         u = bdd.let(fc, target)
@@ -85,7 +86,7 @@ class Witnesses:
             out.append(new)
 
     def walk(self, path: Path, p: Node, q: Node) -> bool:
-        """Extend ``path`` along p-states to a q-state; False if its last state is not in E[p U q]."""
+        """Extend ``path`` along p-states to a q-state; False if its end is not in E[p U q]."""
         rings = self.rings(p, q)
         st = path.last
         j = next((j for j, r in enumerate(rings) if self.holds(st, r)), None)
@@ -151,11 +152,11 @@ class Witnesses:
         ]
 
     def explain(self, path: Path, f: s.Formula, depth: int = 0) -> None:
-        """Extend ``path`` so that it shows why ``f`` holds at its last state (existential parts only)."""
+        """Extend ``path`` to show why ``f`` holds at its last state (existential parts only)."""
         ev = self.ev
         if depth > 20 or path.loop_start is not None:
             return
-        f = _push_not(f)
+        f = existential_form(f)
         if isinstance(f, s.EX):
             step = self.step_into(path.last, ev.sat(f.arg) & ev.fair)
             if step is not None:
@@ -178,30 +179,3 @@ class Witnesses:
                 self.explain(path, part, depth + 1)
                 if len(path.steps) > before or path.loop_start is not None:
                     return
-
-
-def _push_not(f: s.Formula) -> s.Formula:
-    """Return ``f`` with a top negation or implication pushed to an existential form where possible."""
-    if isinstance(f, s.Implies):
-        return s.Or(s.Not(f.left), f.right)
-    if not isinstance(f, s.Not):
-        return f
-    g = f.arg
-    if isinstance(g, s.Not):
-        return _push_not(g.arg)
-    if isinstance(g, s.AX):
-        return s.EX(s.Not(g.arg))
-    if isinstance(g, s.AG):
-        return s.EF(s.Not(g.arg))
-    if isinstance(g, s.AF):
-        return s.EG(s.Not(g.arg))
-    if isinstance(g, s.AU):
-        nq = s.Not(g.right)
-        return s.Or(s.EU(nq, s.And(s.Not(g.left), nq)), s.EG(nq))
-    if isinstance(g, s.And):
-        return s.Or(s.Not(g.left), s.Not(g.right))
-    if isinstance(g, s.Or):
-        return s.And(s.Not(g.left), s.Not(g.right))
-    if isinstance(g, s.Implies):
-        return s.And(g.left, s.Not(g.right))
-    return f
