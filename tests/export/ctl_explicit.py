@@ -1,4 +1,4 @@
-"""Explicit-state fair CTL (Clarke-Emerson; Emerson-Lei fair EG) over an explored graph (tests only).
+"""Explicit-state fair CTL (Clarke-Emerson; Emerson-Lei fair EG) on an explored graph (tests).
 
 Formulas are the tuple ASTs of ``smv_subset`` (and ``gal_subset``'s CTL parser):
 temporal nodes ``("EX", f)``, ``("EU", f, g)``, ..., Boolean ``!, &, |, ->, <->``;

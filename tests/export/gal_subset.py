@@ -231,8 +231,14 @@ def evaluate(e: Any, st: dict[str, Any]) -> Any:
         return evaluate(e[1], st) or evaluate(e[2], st)
     a, b = evaluate(e[1], st), evaluate(e[2], st)
     return {
-        "+": lambda: a + b, "-": lambda: a - b, "==": lambda: a == b, "!=": lambda: a != b,
-        "<": lambda: a < b, "<=": lambda: a <= b, ">": lambda: a > b, ">=": lambda: a >= b,
+        "+": lambda: a + b,
+        "-": lambda: a - b,
+        "==": lambda: a == b,
+        "!=": lambda: a != b,
+        "<": lambda: a < b,
+        "<=": lambda: a <= b,
+        ">": lambda: a > b,
+        ">=": lambda: a >= b,
     }[op]()
 
 
@@ -275,7 +281,12 @@ class GalRunner:
                 if s[1] in self.choice:
                     var, vals = self.choice[s[1]]
                     return [{**st, var: Unknown(vals) if len(vals) > 1 else next(iter(vals))}]
-                return [r for t in self.by_label[s[1]] if evaluate(t.guard, st) for r in self.run(t.body, st)]
+                return [
+                    r
+                    for t in self.by_label[s[1]]
+                    if evaluate(t.guard, st)
+                    for r in self.run(t.body, st)
+                ]
         except NeedSplit as ns:
             u = st[ns.var]
             return [r for v in sorted(u.values) for r in self.stmt(s, {**st, ns.var: v})]
@@ -314,7 +325,9 @@ def parse_prop(text: str) -> list[tuple[str, str, Any]]:
     for line in text.splitlines()[1:]:
         if not line.strip():
             continue
-        m = re.fullmatch(r"property ([A-Za-z_][A-Za-z0-9_]*) \[(reachable|invariant|never)\] : (.*)", line)
+        m = re.fullmatch(
+            r"property ([A-Za-z_][A-Za-z0-9_]*) \[(reachable|invariant|never)\] : (.*)", line
+        )
         assert m, f"bad .prop line {line!r}"
         p = Parser(tokenize(m.group(3)))
         e = p.bool_expr()
@@ -331,7 +344,9 @@ def parse_ctl_file(text: str) -> list[Any]:
             continue
         assert line.endswith(";"), f"formula without ';': {line!r}"
         for op in ("&&", "||"):
-            assert all(part.endswith(" ") for part in line.split(op)[:-1]), f"{op} needs spaces: {line}"
+            assert all(part.endswith(" ") for part in line.split(op)[:-1]), (
+                f"{op} needs spaces: {line}"
+            )
         tokens = tokenize(line[:-1])
         formulas.append(_CtlParser(tokens).formula())
     return formulas
@@ -342,7 +357,7 @@ class _CtlParser(Parser):
 
     def formula(self) -> Any:
         e = self.c_or()
-        assert self.peek() == "", f"trailing tokens {self.t[self.i:]}"
+        assert self.peek() == "", f"trailing tokens {self.t[self.i :]}"
         return e
 
     def c_or(self) -> Any:
@@ -376,7 +391,14 @@ class _CtlParser(Parser):
             self.take(")")
             return (tok + "U", a, b)
         if tok == "(":
-            if re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", self.peek(1)) and self.peek(2) in ("=", "!=", "<", "<=", ">", ">="):
+            if re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", self.peek(1)) and self.peek(2) in (
+                "=",
+                "!=",
+                "<",
+                "<=",
+                ">",
+                ">=",
+            ):
                 self.take()
                 name, op = self.take(), self.take()
                 value = int(self.take())

@@ -23,7 +23,10 @@ GOLDEN_CTL = {
 def golden_files() -> dict[str, str]:
     """Return file name -> text of every golden export."""
     target: Target = plan_target("handover")
-    qs = [Query(k, resolve(parse_ctl(v), target.grafcet, target.trace), v) for k, v in GOLDEN_CTL.items()]
+    qs = [
+        Query(k, resolve(parse_ctl(v), target.grafcet, target.trace), v)
+        for k, v in GOLDEN_CTL.items()
+    ]
     files = {"handover.smv": export_smv(target, qs, "commands-finish").text}
     gal = export_gal(target, qs, "commands-finish")
     files["handover.gal"] = gal.text

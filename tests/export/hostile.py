@@ -23,20 +23,37 @@ def hostile_plan(folder: Path, benign: bool = False) -> Path:
     plan = {
         "format": "grafcet2smv/plan@1",
         "name": "plan" if benign else "evil\nMODULE main {{ 1+1 }} </net>",
-        "vehicles": [{"id": "v1" if benign else "v1\n-- x", "type": "UGV"}, {"id": "v2" if benign else "</net>", "type": "UAV"}],
+        "vehicles": [
+            {"id": "v1" if benign else "v1\n-- x", "type": "UGV"},
+            {"id": "v2" if benign else "</net>", "type": "UAV"},
+        ],
         "missions": [
-            {"vehicle": "v1" if benign else "v1\n-- x", "commands": [
-                {"id": ids[0], "command": "start"},
-                {"id": ids[1], "command": "driveTo", "params": {"pos_x": 1.0, "pos_y": 1.0, "vel": 1.0}},
-                {"id": ids[2], "command": "grab", "params": {"object": "box"}},
-                {"id": ids[3], "command": "stop"},
-            ]},
-            {"vehicle": "v2" if benign else "</net>", "commands": [
-                {"id": ids[4], "command": "takeOff", "conditions": [ids[2]]},
-                {"id": ids[5], "command": "flyTo", "params": {"pos_x": 1.0, "pos_y": 1.0, "pos_z": 1.0, "vel": 1.0}},
-                {"id": ids[6], "command": "grab", "params": {"object": "box"}},
-                {"id": ids[7], "command": "land", "conditions": [ids[3]]},
-            ]},
+            {
+                "vehicle": "v1" if benign else "v1\n-- x",
+                "commands": [
+                    {"id": ids[0], "command": "start"},
+                    {
+                        "id": ids[1],
+                        "command": "driveTo",
+                        "params": {"pos_x": 1.0, "pos_y": 1.0, "vel": 1.0},
+                    },
+                    {"id": ids[2], "command": "grab", "params": {"object": "box"}},
+                    {"id": ids[3], "command": "stop"},
+                ],
+            },
+            {
+                "vehicle": "v2" if benign else "</net>",
+                "commands": [
+                    {"id": ids[4], "command": "takeOff", "conditions": [ids[2]]},
+                    {
+                        "id": ids[5],
+                        "command": "flyTo",
+                        "params": {"pos_x": 1.0, "pos_y": 1.0, "pos_z": 1.0, "vel": 1.0},
+                    },
+                    {"id": ids[6], "command": "grab", "params": {"object": "box"}},
+                    {"id": ids[7], "command": "land", "conditions": [ids[3]]},
+                ],
+            },
         ],
     }
     path = folder / ("benign.json" if benign else "hostile.json")
@@ -51,7 +68,9 @@ def hostile_queries(target: object, ids: list[str], vehicles: tuple[str, str]) -
     from grafcet2smv.ctl.resolve import resolve
 
     def q(k: int, f: s.Formula) -> Query:
-        return Query(HOSTILE[k] + f" #{k}", resolve(f, target.grafcet, target.trace), HOSTILE[-1 - k])  # type: ignore[attr-defined]
+        return Query(
+            HOSTILE[k] + f" #{k}", resolve(f, target.grafcet, target.trace), HOSTILE[-1 - k]
+        )  # type: ignore[attr-defined]
 
     act, done = (lambda c: s.Call("active", c)), (lambda c: s.Call("done", c))
     ended = s.And(s.Call("ended", vehicles[0]), s.Call("ended", vehicles[1]))

@@ -8,7 +8,7 @@ from typing import Any
 
 from grafcet2smv.check.base import Target
 from grafcet2smv.export.base import Element
-from grafcet2smv.grafcet.expr import Add, Const, IntConst, IntVar, Not, Rising, Falling, Var, conj
+from grafcet2smv.grafcet.expr import Add, Const, Falling, IntConst, IntVar, Not, Rising, Var, conj
 from grafcet2smv.grafcet.model import (
     ContinuousAction,
     Grafcet,
@@ -45,92 +45,113 @@ def _inp(*names: str) -> tuple[VarDecl, ...]:
 
 def sync() -> Grafcet:
     """A synchronisation: 1 -> (2 || 3), 2 and 3 join into 4, 4 back to 1."""
-    return ensure_valid(Grafcet(
-        "sync",
-        (Step("1", True), Step("2"), Step("3"), Step("4")),
-        (
-            Transition("t1", ("1",), ("2", "3"), Var("a")),
-            Transition("t23", ("2", "3"), ("4",), Var("b")),
-            Transition("t4", ("4",), ("1",), Not(Var("a"))),
-        ),
-        _inp("a", "b") + (VarDecl("o", VarKind.OUTPUT),),
-        (ContinuousAction("4", "o"),),
-    ))
+    return ensure_valid(
+        Grafcet(
+            "sync",
+            (Step("1", True), Step("2"), Step("3"), Step("4")),
+            (
+                Transition("t1", ("1",), ("2", "3"), Var("a")),
+                Transition("t23", ("2", "3"), ("4",), Var("b")),
+                Transition("t4", ("4",), ("1",), Not(Var("a"))),
+            ),
+            _inp("a", "b") + (VarDecl("o", VarKind.OUTPUT),),
+            (ContinuousAction("4", "o"),),
+        )
+    )
 
 
 def selection() -> Grafcet:
     """A selection (two branches may fire together) that converges, with an integer counter."""
-    return ensure_valid(Grafcet(
-        "selection",
-        (Step("1", True), Step("2"), Step("3"), Step("4")),
-        (
-            Transition("ta", ("1",), ("2",), Var("a")),
-            Transition("tb", ("1",), ("3",), Var("b")),
-            Transition("t2", ("2",), ("4",), Var("c")),
-            Transition("t3", ("3",), ("4",), Var("c")),
-            Transition("t4", ("4",), ("1",), Not(Var("c"))),
-        ),
-        _inp("a", "b", "c") + (VarDecl("n", VarKind.INTERNAL, IntRange(0, 1), 0),),
-        (
-            StoredAction("2", "n", Add(IntVar("n"), IntConst(1)), "activation"),
-            StoredAction("3", "n", Add(IntVar("n"), IntConst(1)), "activation"),
-        ),
-    ))
+    return ensure_valid(
+        Grafcet(
+            "selection",
+            (Step("1", True), Step("2"), Step("3"), Step("4")),
+            (
+                Transition("ta", ("1",), ("2",), Var("a")),
+                Transition("tb", ("1",), ("3",), Var("b")),
+                Transition("t2", ("2",), ("4",), Var("c")),
+                Transition("t3", ("3",), ("4",), Var("c")),
+                Transition("t4", ("4",), ("1",), Not(Var("c"))),
+            ),
+            _inp("a", "b", "c") + (VarDecl("n", VarKind.INTERNAL, IntRange(0, 1), 0),),
+            (
+                StoredAction("2", "n", Add(IntVar("n"), IntConst(1)), "activation"),
+                StoredAction("3", "n", Add(IntVar("n"), IntConst(1)), "activation"),
+            ),
+        )
+    )
 
 
 def conflict() -> Grafcet:
     """Two stored actions that write different values to one variable, in a second micro-step."""
-    return ensure_valid(Grafcet(
-        "conflict",
-        (Step("0", True), Step("1"), Step("2"), Step("3"), Step("4")),
-        (
-            Transition("t0", ("0",), ("1",), Var("a")),
-            Transition("t1", ("1",), ("2", "3"), Const(True)),
-            Transition("t2", ("0",), ("4",), conj(Var("b"), Not(Var("a")))),
-        ),
-        _inp("a", "b") + (VarDecl("v", VarKind.INTERNAL),),
-        (
-            StoredAction("2", "v", Const(True), "activation"),
-            StoredAction("3", "v", Const(False), "activation"),
-            StoredAction("4", "v", Var("b"), "activation"),
-        ),
-    ))
+    return ensure_valid(
+        Grafcet(
+            "conflict",
+            (Step("0", True), Step("1"), Step("2"), Step("3"), Step("4")),
+            (
+                Transition("t0", ("0",), ("1",), Var("a")),
+                Transition("t1", ("1",), ("2", "3"), Const(True)),
+                Transition("t2", ("0",), ("4",), conj(Var("b"), Not(Var("a")))),
+            ),
+            _inp("a", "b") + (VarDecl("v", VarKind.INTERNAL),),
+            (
+                StoredAction("2", "v", Const(True), "activation"),
+                StoredAction("3", "v", Const(False), "activation"),
+                StoredAction("4", "v", Var("b"), "activation"),
+            ),
+        )
+    )
 
 
 def unstable() -> Grafcet:
     """An unstable cycle: with a true, 1 -> 2 -> 1 -> ... within one event."""
-    return ensure_valid(Grafcet(
-        "unstable",
-        (Step("1", True), Step("2"), Step("3")),
-        (
-            Transition("t1", ("1",), ("2",), Var("a")),
-            Transition("t2", ("2",), ("1",), Var("a")),
-            Transition("t3", ("2",), ("3",), Var("b")),
-        ),
-        _inp("a", "b"),
-        (),
-    ))
+    return ensure_valid(
+        Grafcet(
+            "unstable",
+            (Step("1", True), Step("2"), Step("3")),
+            (
+                Transition("t1", ("1",), ("2",), Var("a")),
+                Transition("t2", ("2",), ("1",), Var("a")),
+                Transition("t3", ("2",), ("3",), Var("b")),
+            ),
+            _inp("a", "b"),
+            (),
+        )
+    )
 
 
 def edges() -> Grafcet:
     """Rising and falling edges: 1 -> 2 on rise(a), 2 -> 1 on fall(a)."""
-    return ensure_valid(Grafcet(
-        "edges",
-        (Step("1", True), Step("2")),
-        (Transition("t1", ("1",), ("2",), Rising("a")), Transition("t2", ("2",), ("1",), Falling("a"))),
-        _inp("a", "b"),
-        (),
-    ))
+    return ensure_valid(
+        Grafcet(
+            "edges",
+            (Step("1", True), Step("2")),
+            (
+                Transition("t1", ("1",), ("2",), Rising("a")),
+                Transition("t2", ("2",), ("1",), Falling("a")),
+            ),
+            _inp("a", "b"),
+            (),
+        )
+    )
 
 
-GRAFCETS = {"sync": sync, "selection": selection, "conflict": conflict, "unstable": unstable, "edges": edges}
+GRAFCETS = {
+    "sync": sync,
+    "selection": selection,
+    "conflict": conflict,
+    "unstable": unstable,
+    "edges": edges,
+}
 
 
 def project_state(
     state: dict[str, Any], backmap: dict[str, Element], g: Grafcet, edge_inputs: tuple[str, ...]
 ) -> set[Proj]:
     """Return the projections of an exported (SMV or GAL) stable state, expanding unknown inputs."""
-    active = frozenset(el.name for k, el in backmap.items() if el.kind == "step" and state[k] in (True, 1))
+    active = frozenset(
+        el.name for k, el in backmap.items() if el.kind == "step" and state[k] in (True, 1)
+    )
     values = []
     for k, el in backmap.items():
         if el.kind == "internal":

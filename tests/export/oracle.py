@@ -1,4 +1,4 @@
-"""Reachable Kripke states of the reference semantics, with lazily enumerated input vectors (tests)."""
+"""Reachable Kripke states of the reference semantics, inputs enumerated lazily (tests)."""
 
 from __future__ import annotations
 
@@ -7,10 +7,18 @@ from collections.abc import Iterator
 
 from grafcet2smv.grafcet.expr import variables
 from grafcet2smv.grafcet.model import Grafcet
-from grafcet2smv.grafcet.semantics import EventOutcome, State, initial_situation, successor, uses_edges
+from grafcet2smv.grafcet.semantics import (
+    EventOutcome,
+    State,
+    initial_situation,
+    successor,
+    uses_edges,
+)
 
 # (active steps, internal values by name, error kind, edge-input values by name)
-Proj = tuple[frozenset[str], tuple[tuple[str, object], ...], str | None, tuple[tuple[str, bool], ...]]
+Proj = tuple[
+    frozenset[str], tuple[tuple[str, object], ...], str | None, tuple[tuple[str, bool], ...]
+]
 ERROR_KIND = {None: None, "conflict": "conflict", "range": "conflict", "unstable": "unstable"}
 
 

@@ -47,7 +47,13 @@ def parse_pnml(text: str) -> Net:
             post[src].append(dst)
         else:
             pre[dst].append(src)
-    return Net(places, names, trans, {k: tuple(v) for k, v in pre.items()}, {k: tuple(v) for k, v in post.items()})
+    return Net(
+        places,
+        names,
+        trans,
+        {k: tuple(v) for k, v in pre.items()},
+        {k: tuple(v) for k, v in post.items()},
+    )
 
 
 Marking = tuple[tuple[str, int], ...]
@@ -85,9 +91,14 @@ def _formula(el: Any) -> Any:
     if tag in ("all-paths", "exists-path"):
         (inner,) = kids
         itag = inner.tag.replace(MCC_NS, "")
-        op = {("all-paths", "globally"): "AG", ("exists-path", "finally"): "EF",
-              ("all-paths", "finally"): "AF", ("exists-path", "globally"): "EG",
-              ("all-paths", "next"): "AX", ("exists-path", "next"): "EX"}[(tag, itag)]
+        op = {
+            ("all-paths", "globally"): "AG",
+            ("exists-path", "finally"): "EF",
+            ("all-paths", "finally"): "AF",
+            ("exists-path", "globally"): "EG",
+            ("all-paths", "next"): "AX",
+            ("exists-path", "next"): "EX",
+        }[(tag, itag)]
         (arg,) = list(inner)
         return (op, _formula(arg))
     if tag == "negation":
@@ -121,7 +132,9 @@ def parse_properties(text: str) -> list[tuple[str, str, Any]]:
     out = []
     for p in root.findall(MCC_NS + "property"):
         (formula,) = list(p.find(MCC_NS + "formula"))
-        out.append((p.find(MCC_NS + "id").text, p.find(MCC_NS + "description").text, _formula(formula)))
+        out.append(
+            (p.find(MCC_NS + "id").text, p.find(MCC_NS + "description").text, _formula(formula))
+        )
     return out
 
 

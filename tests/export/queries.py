@@ -34,7 +34,11 @@ GRAFCET_CTL = {
 
 def queries_for(target: Target, plan: str | None, texts: list[str]) -> list[Query]:
     """Return the default queries of ``plan`` (None: none) plus the resolved ``texts``."""
-    qs = list(default_queries(target.plan_grafcet)) if plan is not None and target.plan_grafcet else []
+    qs = (
+        list(default_queries(target.plan_grafcet))
+        if plan is not None and target.plan_grafcet
+        else []
+    )
     for k, text in enumerate(texts):
         qs.append(Query(f"extra{k}", resolve(parse_ctl(text), target.grafcet, target.trace), text))
     return qs

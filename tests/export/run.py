@@ -24,13 +24,17 @@ def reference_projections(target: Target) -> set[Proj]:
 class SmvRun:
     """An exported SMV model, parsed, explored and ready to evaluate its specs."""
 
-    def __init__(self, target: Target, queries: list[Query], assumption: str, flavour: str = "nusmv") -> None:
+    def __init__(
+        self, target: Target, queries: list[Query], assumption: str, flavour: str = "nusmv"
+    ) -> None:
         self.target = target
         self.export = export_smv(target, queries, assumption, flavour)
         self.model = parse_smv(self.export.text)
         self.an = analyse(target.grafcet)
         forget = frozenset(
-            k for k, el in self.export.backmap.items() if el.kind == "input" and el.name not in self.an.edges
+            k
+            for k, el in self.export.backmap.items()
+            if el.kind == "input" and el.name not in self.an.edges
         )
         self.seen, self.edges = explore(self.model, "aux_stable", forget, keep="aux_ev")
 

@@ -215,7 +215,9 @@ TEMPORAL = {"EX", "AX", "EF", "AF", "EG", "AG", "EU", "AU"}
 class Evaluator:
     """Evaluates propositional expressions of a model in one (partial) state."""
 
-    def __init__(self, model: SmvModel, state: dict[str, Any], known: dict[str, Any] | None = None) -> None:
+    def __init__(
+        self, model: SmvModel, state: dict[str, Any], known: dict[str, Any] | None = None
+    ) -> None:
         self.m, self.state, self.memo = model, state, dict(known or {})
         self.copies: list[str] = []
 
@@ -261,7 +263,9 @@ class Evaluator:
             return self.eval(e[1]) == self.eval(e[2])
         if op in ("=", "!=", "<", "<=", ">", ">="):
             a, b = self.eval(e[1]), self.eval(e[2])
-            return {"=": a == b, "!=": a != b, "<": a < b, "<=": a <= b, ">": a > b, ">=": a >= b}[op]
+            return {"=": a == b, "!=": a != b, "<": a < b, "<=": a <= b, ">": a > b, ">=": a >= b}[
+                op
+            ]
         if op in ("+", "-"):
             a, b = self.eval(e[1]), self.eval(e[2])
             return a + b if op == "+" else a - b
@@ -296,7 +300,9 @@ def refine(model: SmvModel, state: dict[str, Any], var: str) -> list[dict[str, A
     return [{**state, var: v} for v in sorted(u.values, key=repr)]
 
 
-def evaluate_split(model: SmvModel, state: dict[str, Any], e: Any) -> list[tuple[dict[str, Any], Any]]:
+def evaluate_split(
+    model: SmvModel, state: dict[str, Any], e: Any
+) -> list[tuple[dict[str, Any], Any]]:
     """Return (refined state, value) pairs covering ``state`` for expression ``e``."""
     try:
         return [(state, Evaluator(model, state).eval(e))]
@@ -338,8 +344,12 @@ def successors(
                 raise NeedSplit(c)
         return [nxt]
     except NeedSplit as ns:
-        assert ns.var not in frozen, f"next() reads {ns.var} in a stable state, where it is irrelevant"
-        return [s for sub in refine(model, state, ns.var) for s in successors(model, sub, known, frozen)]
+        assert ns.var not in frozen, (
+            f"next() reads {ns.var} in a stable state, where it is irrelevant"
+        )
+        return [
+            s for sub in refine(model, state, ns.var) for s in successors(model, sub, known, frozen)
+        ]
 
 
 def freeze(state: dict[str, Any]) -> State:
@@ -371,13 +381,18 @@ def explore(
         out = []
         pairs = [
             pair
-            for st in split_all(whole, model.fairness)  # fairness constraints must be decided on nodes
+            for st in split_all(
+                whole, model.fairness
+            )  # fairness constraints must be decided on nodes
             for pair in evaluate_split(model, st, ("var", stable))
         ]
         for sub, is_stable in pairs:
             if is_stable:
                 drop = forget if not (keep and sub.get(keep) is True) else frozenset()
-                c = {k: (Unknown(frozenset([False, True])) if k in drop else v) for k, v in sub.items()}
+                c = {
+                    k: (Unknown(frozenset([False, True])) if k in drop else v)
+                    for k, v in sub.items()
+                }
                 c[STABLE_MARK] = True
                 out.append(freeze(c))
             else:

@@ -1,4 +1,4 @@
-"""Every exported identifier maps back to a GRAFCET element and, for plans, to mission and command."""
+"""Every exported identifier maps back to a GRAFCET element (and, for plans, mission and command)."""
 
 from __future__ import annotations
 
@@ -43,14 +43,20 @@ def test_every_identifier_maps_back(name: str) -> None:
     smv = export_smv(target, qs, "commands-finish")
     m = parse_smv(smv.text)
     _check_elements(smv.backmap, target, set(m.vars) | set(m.defines) | {n for _, n, _ in m.specs})
-    assert {n for _, n, _ in m.specs} == {smv.backmap[p.name].name and p.name for p in smv.properties}
+    assert {n for _, n, _ in m.specs} == {
+        smv.backmap[p.name].name and p.name for p in smv.properties
+    }
     gal = export_gal(target, qs, "none")
     gm = parse_gal(gal.text)
-    _check_elements(gal.backmap, target, set(gm.vars) | {t.name for t in gm.transitions} | {gm.name})
+    _check_elements(
+        gal.backmap, target, set(gm.vars) | {t.name for t in gm.transitions} | {gm.name}
+    )
     steps = {el.name for el in smv.backmap.values() if el.kind == "step"}
     assert steps == set(target.grafcet.step_by_name)
     if name == "handover":
         pn = export_pnml(target, qs, "none")
         net = parse_pnml(pn.text)
         _check_elements(pn.backmap, target, set(net.places) | set(net.transitions))
-        assert {pn.backmap[t].name for t in net.transitions} == set(target.grafcet.transition_by_name)
+        assert {pn.backmap[t].name for t in net.transitions} == set(
+            target.grafcet.transition_by_name
+        )

@@ -1,4 +1,4 @@
-"""``grafcet2smv export``: files, companions, refusals and bad input (exit codes, one-line errors)."""
+"""``grafcet2smv export``: files, companions, refusals and bad input."""
 
 from __future__ import annotations
 
@@ -26,7 +26,21 @@ def test_smv_with_default_property_set(tmp_path: Path) -> None:
 
 def test_gal_companions_beside_the_model(tmp_path: Path) -> None:
     out = tmp_path / "h.gal"
-    assert main(["export", HANDOVER, "--to", "gal", "-o", str(out), "--backmap", str(tmp_path / "map.json")]) == 0
+    assert (
+        main(
+            [
+                "export",
+                HANDOVER,
+                "--to",
+                "gal",
+                "-o",
+                str(out),
+                "--backmap",
+                str(tmp_path / "map.json"),
+            ]
+        )
+        == 0
+    )
     assert (tmp_path / "h.ctl").read_text().startswith("#")
     assert (tmp_path / "h.prop").read_text().splitlines()[1].startswith("property ")
     bm = json.loads((tmp_path / "map.json").read_text())
@@ -34,26 +48,57 @@ def test_gal_companions_beside_the_model(tmp_path: Path) -> None:
     assert bm["i_ugv_dropFinished"]["role"] == "finished"
 
 
-def test_pnml_companions_and_refusal_warning(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_pnml_companions_and_refusal_warning(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     out = tmp_path / "h.pnml"
-    code = main(["export", HANDOVER, "--to", "pnml", "-o", str(out), "--ctl", "EF ugv_dropDone",
-                 "--ctl", "EX active(ugv_start)"])
+    code = main(
+        [
+            "export",
+            HANDOVER,
+            "--to",
+            "pnml",
+            "-o",
+            str(out),
+            "--ctl",
+            "EF ugv_dropDone",
+            "--ctl",
+            "EX active(ugv_start)",
+        ]
+    )
     assert code == 0
     assert (tmp_path / "h.ReachabilityCardinality.xml").exists()
     assert "not exported to pnml: next-time operators" in capsys.readouterr().err
 
 
-def test_every_property_refused_is_an_error(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    code = main(["export", HANDOVER, "--to", "pnml", "-o", str(tmp_path / "h.pnml"), "--ctl", "EX active(ugv_start)"])
+def test_every_property_refused_is_an_error(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    code = main(
+        [
+            "export",
+            HANDOVER,
+            "--to",
+            "pnml",
+            "-o",
+            str(tmp_path / "h.pnml"),
+            "--ctl",
+            "EX active(ugv_start)",
+        ]
+    )
     err = capsys.readouterr().err
     assert code == 2 and "every requested property was refused" in err and "Traceback" not in err
     assert not (tmp_path / "h.pnml").exists()
 
 
-def test_gal_refuses_fair_liveness_under_commands_finish(capsys: pytest.CaptureFixture[str]) -> None:
+def test_gal_refuses_fair_liveness_under_commands_finish(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
     code = main(["export", HANDOVER, "--to", "gal", "--ctl", "AF ended(ugv)"])
     assert code == 2 and "no fairness" in capsys.readouterr().err
-    assert main(["export", HANDOVER, "--to", "gal", "--ctl", "AF ended(ugv)", "--assume", "none"]) == 0
+    assert (
+        main(["export", HANDOVER, "--to", "gal", "--ctl", "AF ended(ugv)", "--assume", "none"]) == 0
+    )
 
 
 @pytest.mark.parametrize(
@@ -67,7 +112,9 @@ def test_gal_refuses_fair_liveness_under_commands_finish(capsys: pytest.CaptureF
         (["--to", "smv", "--templates", "/nonexistent"], "not a folder"),
     ],
 )
-def test_bad_input_exits_2_with_one_line(args: list[str], message: str, capsys: pytest.CaptureFixture[str]) -> None:
+def test_bad_input_exits_2_with_one_line(
+    args: list[str], message: str, capsys: pytest.CaptureFixture[str]
+) -> None:
     assert main(["export", HANDOVER, *args]) == 2
     err = capsys.readouterr().err
     assert message in err and "Traceback" not in err
@@ -84,7 +131,9 @@ def test_user_templates(tmp_path: Path) -> None:
     smv = folder / "smv" / "model.smv.j2"
     smv.write_text("-- my site header\n" + smv.read_text())
     out = tmp_path / "h.smv"
-    assert main(["export", HANDOVER, "--to", "smv", "-o", str(out), "--templates", str(folder)]) == 0
+    assert (
+        main(["export", HANDOVER, "--to", "smv", "-o", str(out), "--templates", str(folder)]) == 0
+    )
     assert out.read_text().startswith("-- my site header\n-- GRAFCET")
 
 

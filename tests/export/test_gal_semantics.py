@@ -31,7 +31,13 @@ def _compare(target: Target, texts: list[str], assumption: str, plan: str | None
     qs = queries_for(target, plan, texts)
     run = GalRun(target, qs, assumption)
     mine = run.verdicts()
-    results = dict(zip([q.id for q in qs], get_checker("embedded").check(target, qs, assumption=assumption), strict=True))
+    results = dict(
+        zip(
+            [q.id for q in qs],
+            get_checker("embedded").check(target, qs, assumption=assumption),
+            strict=True,
+        )
+    )
     compared = 0
     for p in run.export.properties:
         if p.refused:
@@ -39,7 +45,9 @@ def _compare(target: Target, texts: list[str], assumption: str, plan: str | None
             continue
         r = results[p.query_id]
         assert r.status in (Status.HOLDS, Status.VIOLATED)
-        assert mine[p.name] == (r.status is Status.HOLDS), f"{p.query_id}: GAL {mine[p.name]}, embedded {r.status}"
+        assert mine[p.name] == (r.status is Status.HOLDS), (
+            f"{p.query_id}: GAL {mine[p.name]}, embedded {r.status}"
+        )
         compared += 1
     return compared
 

@@ -20,9 +20,9 @@ from .pnml_subset import PNML_NS, parse_pnml, parse_properties, validate
 from .smv_subset import parse_smv
 
 KEYWORDS = set(
-    "MODULE VAR DEFINE ASSIGN CTLSPEC INVARSPEC NAME FAIRNESS JUSTICE TRUE FALSE case esac init next"
-    " boolean gal int transition label self if else abort true false AG EF EX AX AF EG E A U property"
-    " invariant reachable never".split()
+    "MODULE VAR DEFINE ASSIGN CTLSPEC INVARSPEC NAME FAIRNESS JUSTICE TRUE FALSE case esac init"
+    " next boolean gal int transition label self if else abort true false AG EF EX AX AF EG E A U"
+    " property invariant reachable never".split()
 )
 
 
@@ -33,7 +33,10 @@ def _targets(tmp_path: Path) -> tuple[Target, list[object], Target, list[object]
         pg = plan_to_grafcet(plan)
         ids = [c.id for m in plan.missions for c in m.commands]
         target = Target.of_plan(pg)
-        out += [target, hostile_queries(target, ids, (plan.missions[0].vehicle, plan.missions[1].vehicle))]
+        out += [
+            target,
+            hostile_queries(target, ids, (plan.missions[0].vehicle, plan.missions[1].vehicle)),
+        ]
     return out[0], out[1], out[2], out[3]
 
 
@@ -45,7 +48,9 @@ def _code(text: str, marker: str) -> str:
 def _shape(text: str) -> str:
     """Return the text with every identifier and number (not keywords) replaced: its structure."""
     return re.sub(
-        r"[A-Za-z_][A-Za-z0-9_]*|[0-9]+", lambda m: m.group() if m.group() in KEYWORDS else "N", text
+        r"[A-Za-z_][A-Za-z0-9_]*|[0-9]+",
+        lambda m: m.group() if m.group() in KEYWORDS else "N",
+        text,
     )
 
 
@@ -59,7 +64,11 @@ def test_smv_injection(tmp_path: Path) -> None:
     assert "{{ 7*7 }}" in ex.text  # user text is never a template
     m, mr = parse_smv(ex.text), parse_smv(ref.text)
     assert (len(m.vars), len(m.defines), len(m.nexts), len(m.fairness)) == (
-        len(mr.vars), len(mr.defines), len(mr.nexts), len(mr.fairness))
+        len(mr.vars),
+        len(mr.defines),
+        len(mr.nexts),
+        len(mr.fairness),
+    )
     assert [k for k, _, _ in m.specs] == [k for k, _, _ in mr.specs]
     assert {el.name for el in ex.backmap.values() if el.kind == "property"} == {q.id for q in hq}  # type: ignore[attr-defined]
     assert any(h.split("\n")[0] in el.name for h in HOSTILE for el in ex.backmap.values())
@@ -74,9 +83,13 @@ def test_gal_injection(tmp_path: Path) -> None:
         assert text.isascii()
         marker = "//" if suffix == "" else "#"
         code = _code(text, marker) if suffix != ".prop" else "\n".join(text.splitlines()[1:])
-        assert _shape(code) == _shape(_code(ref_text, marker) if suffix != ".prop" else "\n".join(ref_text.splitlines()[1:]))
+        assert _shape(code) == _shape(
+            _code(ref_text, marker) if suffix != ".prop" else "\n".join(ref_text.splitlines()[1:])
+        )
     g, gr = parse_gal(ex.text), parse_gal(ref.text)
-    assert len(g.vars) == len(gr.vars) and [t.label is None for t in g.transitions] == [t.label is None for t in gr.transitions]
+    assert len(g.vars) == len(gr.vars) and [t.label is None for t in g.transitions] == [
+        t.label is None for t in gr.transitions
+    ]
     assert len(parse_ctl_file(ex.companions[".ctl"])) == len(parse_ctl_file(ref.companions[".ctl"]))
     assert len(parse_prop(ex.companions[".prop"])) == 2
 
@@ -88,14 +101,19 @@ def test_pnml_injection(tmp_path: Path) -> None:
     net, nr = parse_pnml(ex.text), parse_pnml(ref.text)
     assert (len(net.places), len(net.transitions)) == (len(nr.places), len(nr.transitions))
     assert [(len(net.pre[t]), len(net.post[t])) for t in net.transitions] == [
-        (len(nr.pre[t]), len(nr.post[t])) for t in nr.transitions]
+        (len(nr.pre[t]), len(nr.post[t])) for t in nr.transitions
+    ]
     assert all(re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", i) for i in [*net.places, *net.transitions])
     names = " ".join(net.place_names.values())
-    assert HOSTILE[1] in names and HOSTILE[2] in names and "{{ 7*7 }}" in names  # kept verbatim, escaped
+    assert (
+        HOSTILE[1] in names and HOSTILE[2] in names and "{{ 7*7 }}" in names
+    )  # kept verbatim, escaped
     from lxml import etree
 
     root = etree.fromstring(ex.text.encode())
-    assert [e.tag for e in root.iter()] == [e.tag for e in etree.fromstring(ref.text.encode()).iter()]
+    assert [e.tag for e in root.iter()] == [
+        e.tag for e in etree.fromstring(ref.text.encode()).iter()
+    ]
     assert not root.findall(f".//{PNML_NS}place[@id='evil']")
     for suffix, text in ex.companions.items():
         props = parse_properties(text)
@@ -110,4 +128,6 @@ def test_comments_cannot_be_closed(text: str) -> None:
     from grafcet2smv.export.names import comment
 
     c = comment(text)
-    assert c.isascii() and "\n" not in c and "\r" not in c and all(0x20 <= ord(ch) < 0x7F for ch in c)
+    assert (
+        c.isascii() and "\n" not in c and "\r" not in c and all(0x20 <= ord(ch) < 0x7F for ch in c)
+    )

@@ -32,18 +32,27 @@ def test_net_is_valid_and_settled_markings_are_the_grafcet_states(plan: str) -> 
         marked = {step_of[p] for p, v in m.items() if v}
         if marked == set(g.initial_steps):
             return True
-        return not any(t.pre[0] in marked and all(
-            getattr(a, "name", None) in marked for a in getattr(t.receptivity, "args", (t.receptivity,))
-            if getattr(a, "name", "").endswith("Done")
-        ) for t in starts)
+        return not any(
+            t.pre[0] in marked
+            and all(
+                getattr(a, "name", None) in marked
+                for a in getattr(t.receptivity, "args", (t.receptivity,))
+                if getattr(a, "name", "").endswith("Done")
+            )
+            for t in starts
+        )
 
     net_states = set()
     for m in markings:
         d = dict(m)
         if settled(d):
             marked = {step_of[p] for p, v in d.items() if v}
-            net_states.add((frozenset(s for s in marked if s in g.step_by_name),
-                            tuple(sorted((v.name, v.name in marked) for v in g.internals))))
+            net_states.add(
+                (
+                    frozenset(s for s in marked if s in g.step_by_name),
+                    tuple(sorted((v.name, v.name in marked) for v in g.internals)),
+                )
+            )
     seen, _ = reference_reachable(g)
     ref = {(frozenset(s.situation.active), tuple(sorted(s.situation.values))) for s in seen}
     assert net_states == ref
@@ -71,7 +80,13 @@ def test_mcc_verdicts_agree_with_embedded(plan: str, assumption: str) -> None:
         for pid, _, f in parse_properties(text):
             assert files[pid] == suffix
             verdicts[pid] = init in checker.sat(f)
-    results = dict(zip([q.id for q in qs], get_checker("embedded").check(target, qs, assumption=assumption), strict=True))
+    results = dict(
+        zip(
+            [q.id for q in qs],
+            get_checker("embedded").check(target, qs, assumption=assumption),
+            strict=True,
+        )
+    )
     exported = 0
     for p in ex.properties:
         if p.refused:
@@ -84,7 +99,9 @@ def test_mcc_verdicts_agree_with_embedded(plan: str, assumption: str) -> None:
 
 def test_refusals_name_the_reason() -> None:
     target = plan_target("handover")
-    qs = queries_for(target, None, ["EX active(ugv_start)", "AG (active(ugv_grab) -> AF done(ugv_drop))"])
+    qs = queries_for(
+        target, None, ["EX active(ugv_start)", "AG (active(ugv_grab) -> AF done(ugv_drop))"]
+    )
     ex = export_pnml(target, qs, "none")
     assert [p.refused for p in ex.properties] == [REFUSE_NEXT, REFUSE_PATH]
     assert ex.companions == {}
@@ -101,5 +118,10 @@ def test_mcc_files_are_well_formed_property_sets() -> None:
     ex = export_pnml(target, queries_for(target, "handover", []), "none")
     props = [x for text in ex.companions.values() for x in parse_properties(text)]
     assert {pid for pid, _, _ in props} == {p.name for p in ex.properties if not p.refused}
-    assert all(desc.startswith(p.query_id) for p in ex.properties for pid, desc, _ in props if pid == p.name)
+    assert all(
+        desc.startswith(p.query_id)
+        for p in ex.properties
+        for pid, desc, _ in props
+        if pid == p.name
+    )
     _ = Status

@@ -1,4 +1,4 @@
-"""The exported SMV's specs, decided by an explicit fair-CTL checker, agree with the embedded checker."""
+"""The exported SMV's specs, decided by explicit fair CTL, agree with the embedded checker."""
 
 from __future__ import annotations
 
@@ -12,7 +12,9 @@ from .queries import GRAFCET_CTL, PLAN_EXTRA, queries_for
 from .run import SmvRun
 
 
-def _compare(target: Target, texts: list[str], assumption: str, plan: str | None = None) -> dict[str, bool]:
+def _compare(
+    target: Target, texts: list[str], assumption: str, plan: str | None = None
+) -> dict[str, bool]:
     qs = queries_for(target, plan, texts)
     run = SmvRun(target, qs, assumption)
     mine = run.verdicts()
@@ -21,7 +23,9 @@ def _compare(target: Target, texts: list[str], assumption: str, plan: str | None
     assert len(names) == len(qs) == len(mine)
     for q, name, r in zip(qs, names, results, strict=True):
         assert r.status in (Status.HOLDS, Status.VIOLATED), r
-        assert mine[name] == (r.status is Status.HOLDS), f"{q.text}: SMV {mine[name]}, embedded {r.status}"
+        assert mine[name] == (r.status is Status.HOLDS), (
+            f"{q.text}: SMV {mine[name]}, embedded {r.status}"
+        )
     return mine
 
 
