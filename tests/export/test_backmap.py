@@ -1,4 +1,4 @@
-"""Every exported identifier maps back to a GRAFCET element (and, for plans, mission and command)."""
+"""Every exported identifier maps back to a GRAFCET element (for plans: mission and command)."""
 
 from __future__ import annotations
 
