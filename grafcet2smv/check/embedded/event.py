@@ -150,15 +150,24 @@ def evolve(enc: Encoding, f: MicroStep, clock: Clock, strategy: str = "linear") 
 
 
 def _linear(enc: Encoding, f: MicroStep, clock: Clock) -> Evolution:
-    """Return f^k for the first k with f^(k+1) = f^k (f's components are small: cheap steps)."""
+    """Return f^k for the first k with f^(k+1) = f^k (f's components are small: cheap steps).
+
+    Only the components whose inputs changed in the last step are recomputed.
+    """
     bdd = enc.bdd
+    support = {v: set(bdd.support(u)) for v, u in f.next.items()}
     gk, err, rng = dict(f.next), f.error, f.range_first
+    changed = set(gk)
     n = 0
     while True:
         clock.tick()
         n += 1
-        g1 = compose(enc, f.next, gk)
-        if all(g1[v] == gk[v] for v in gk):
+        g1 = dict(gk)
+        for v, u in f.next.items():
+            if support[v] & changed:
+                g1[v] = bdd.let({w: gk[w] for w in support[v] if w in gk}, u)
+        changed = {v for v in gk if g1[v] != gk[v]}
+        if not changed:
             return Evolution(gk, err, err & rng, bdd.false, n)
         rng = bdd.ite(err, rng, bdd.let(gk, f.range_first))
         err = err | bdd.let(gk, f.error)

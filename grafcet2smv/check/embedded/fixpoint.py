@@ -66,7 +66,8 @@ class Evaluator:
         """Return EG p on fair paths (Emerson–Lei; plain νZ. p ∧ EX Z without justice).
 
         The constraints are applied one after the other to the current Z (a chaotic
-        iteration of the same monotone operator, hence the same greatest fixpoint);
+        iteration of the same monotone operator, hence the same greatest fixpoint), last
+        declared first: for a plan, removals then run back along a mission in one round;
         Z(F*) is recomputed only when Z has changed, and E[Z U T] is skipped when T = Z.
         """
         m = self.model
@@ -78,7 +79,7 @@ class Evaluator:
                 Z = Z & self.pre(Z)
             else:
                 after, after_of = None, None
-                for k in range(len(m.justice)):
+                for k in reversed(range(len(m.justice))):
                     if after_of is None or after_of != Z:
                         after, after_of = m.after(Z), Z
                     target = Z & self.universe & m.pre_k(Z, k, after=after)
