@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import glob
+import json
 from collections.abc import Iterable
 from pathlib import Path
 
@@ -20,12 +21,13 @@ def _is_plan_file(p: Path) -> bool:
     if not name.endswith(PLAN_SUFFIXES):
         return False
     if name.endswith(".json"):
-        # a folder may hold other JSON files (reports, configs): a plan says so in its first bytes
+        # a folder may hold other JSON files (reports, configs): those are valid JSON without
+        # missions; a file that does not even parse is taken, so that its error is reported
         try:
-            head = p.read_bytes()[:4096].decode("utf-8", "replace")
-        except OSError:
-            return False
-        return '"missions"' in head or '"grafcet2smv/plan@1"' in head
+            data = json.loads(p.read_bytes())
+        except (OSError, ValueError):
+            return True
+        return not isinstance(data, dict) or "missions" in data or data.get("format") == "grafcet2smv/plan@1"
     return name.endswith((".plan", ".tp"))
 
 

@@ -29,12 +29,13 @@ def run_workers(
     *,
     jobs: int,
     timeout: float,
+    stdin_of: Callable[[Path], str] | None = None,
     on_done: Callable[[Path, RunResult], None] | None = None,
 ) -> list[tuple[Path, RunResult]]:
     """Return (plan, result) for every plan, in the order of ``plans``."""
 
     def one(plan: Path) -> tuple[Path, RunResult]:
-        res = run(argv_of(plan), timeout=timeout)
+        res = run(argv_of(plan), timeout=timeout, stdin=stdin_of(plan) if stdin_of else None)
         if on_done is not None:
             on_done(plan, res)
         return plan, res

@@ -1,0 +1,16 @@
+"""A stand-in NuSMV for the batch tests: hangs (with a child) on a model that names HANG_HERE,
+otherwise behaves as tests/data/backends/fake_nusmv.py in its honest mode."""
+
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+model = Path(sys.argv[-1])
+if model.exists() and "HANG_HERE" in model.read_text(errors="replace"):
+    subprocess.Popen([sys.executable, "-c", "import time; time.sleep(300)"])
+    time.sleep(300)
+    sys.exit(0)
+fake = Path(__file__).resolve().parents[1] / "backends" / "fake_nusmv.py"
+os.execv(sys.executable, [sys.executable, str(fake), *sys.argv[1:]])
