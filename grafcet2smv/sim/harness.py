@@ -248,8 +248,8 @@ class Harness:
                     veh.step(dt)
                 self.cargo.follow(self.vehicles)
                 self._measure(dt, n)
-                if self.opt.gui and self.opt.realtime:
-                    time.sleep(dt)
+                if self.opt.gui and self.opt.realtime:  # pace to the wall clock
+                    time.sleep(max(0.0, wall0 + self.t - time.perf_counter()))
                 self.t = round(self.t + dt, 9)
                 n += 1
         finally:

@@ -17,6 +17,7 @@ from .scenario import Scenario
 PYLON_SPACING = 0.6
 PYLON_RADIUS = 0.08
 PYLON_HEIGHT = 1.0
+WALL_HEIGHT = 1.0  # drawn low so that the scene stays visible from above
 
 
 class World:
@@ -35,6 +36,16 @@ class World:
         self.pylons: dict[str, list[int]] = {}
         self.bodies: dict[str, int] = {}
         self._static(scenario, areas)
+        if gui:
+            (x0, y0), (x1, y1) = scenario.hall.min, scenario.hall.max
+            p.configureDebugVisualizer(p.COV_ENABLE_GUI, 0, physicsClientId=self.cid)
+            p.resetDebugVisualizerCamera(
+                max(x1 - x0, y1 - y0) * 0.75,
+                0,
+                -55,
+                [(x0 + x1) / 2, (y0 + y1) / 2, 0],
+                physicsClientId=self.cid,
+            )
 
     def _box(
         self, half: Sequence[float], pos: Sequence[float], color: Sequence[float], yaw: float = 0.0
@@ -67,7 +78,7 @@ class World:
         (x0, y0), (x1, y1) = sc.hall.min, sc.hall.max
         corners = [(x0, y0), (x1, y0), (x1, y1), (x0, y1)]
         for i, a in enumerate(corners):
-            self._wall(a, corners[(i + 1) % 4], sc.hall.height, 0.1, (0.7, 0.7, 0.7, 1))
+            self._wall(a, corners[(i + 1) % 4], WALL_HEIGHT, 0.1, (0.7, 0.7, 0.7, 1))
         if sc.target is not None and sc.target.fenced:
             ring = list(sc.target.polygon)
             for i, a in enumerate(ring):
