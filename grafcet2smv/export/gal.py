@@ -389,24 +389,11 @@ def export_gal(
         companions[".prop"] = render(
             "gal/properties.prop.j2", {"title": comment(g.name), "properties": prop}, templates
         )
-    order = [
-        p.query_id
-        for p in (
-            *[
-                exported[q.id]
-                for q in queries
-                if q.id in exported and exported[q.id].file == ".ctl"
-            ],
-        )
-    ]
+    in_file = [exported[q.id] for q in queries if q.id in exported]
     props = (
-        tuple(exported[i] for i in order)
-        + tuple(
-            exported[q.id] for q in queries if q.id in exported and exported[q.id].file == ".prop"
-        )
+        tuple(p for p in in_file if p.file == ".ctl")
+        + tuple(p for p in in_file if p.file == ".prop")
         + tuple(refused)
     )
-    n.namer.reserve(
-        gal_name, Element("aux", "the GAL system")
-    ) if gal_name not in n.namer.backmap else None
+    n.namer.reserve(gal_name, Element("aux", "the GAL system"))
     return Export(text, companions, dict(n.namer.backmap), props)

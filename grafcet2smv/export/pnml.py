@@ -37,8 +37,8 @@ from ..errors import ExportError
 from ..grafcet.expr import And, Const, Expr, Not, Or, StepVar, Var, conj, disj
 from ..grafcet.model import Grafcet, VarKind
 from .base import Element, Export, ExportedProperty
-from .encoding import analyse, model_names, output_definition
-from .names import Namer, mangle, xml_text
+from .encoding import ModelNames, analyse, model_names, output_definition
+from .names import mangle, xml_text
 from .templating import render
 
 SETTLED = s.Flag("stable")
@@ -68,7 +68,7 @@ def plan_shape_problem(target: Target) -> str:
         return "PNML export needs a plan-shaped GRAFCET (no integers, edges or possible errors)"
     for t in g.transitions:
         if len(t.pre) != 1 or len(t.post) > 1:
-            return f"transition {t.name!r} is not a sequence transition (PNML export needs the plan shape)"
+            return f"transition {t.name!r} is not a sequence transition (plan shape)"
         atoms = t.receptivity.args if isinstance(t.receptivity, And) else (t.receptivity,)
         inputs = [
             a
@@ -145,18 +145,15 @@ def relativise_settled(f: s.Formula) -> s.Formula:
     return f
 
 
-def formula_tree(f: s.Formula, g: Grafcet, place: dict[str, str], settle: Expr) -> dict[str, Any]:
+def formula_tree(f: s.Formula, g: Grafcet, n: ModelNames, settle: Expr) -> dict[str, Any]:
     """Return the MCC XML element tree of a formula (nodes: tag, children, text)."""
 
     def node(tag: str, *children: dict[str, Any], text: str = "") -> dict[str, Any]:
         return {"tag": tag, "children": list(children), "text": text}
 
-    def marked(p: str) -> dict[str, Any]:
-        return node(
-            "integer-le",
-            node("integer-constant", text="1"),
-            node("tokens-count", node("place", text=place[p])),
-        )
+    def marked(place: str) -> dict[str, Any]:
+        count = node("tokens-count", node("place", text=place))
+        return node("integer-le", node("integer-constant", text="1"), count)
 
     def const(v: bool) -> dict[str, Any]:
         return node(
@@ -169,11 +166,11 @@ def formula_tree(f: s.Formula, g: Grafcet, place: dict[str, str], settle: Expr) 
         if isinstance(e, Const):
             return const(e.value)
         if isinstance(e, StepVar):
-            return marked(e.step)
+            return marked(n.step[e.step])
         if isinstance(e, Var):
             if g.variable_by_name[e.name].kind == VarKind.OUTPUT:
                 return ex(disj(*(StepVar(st) for st, _ in output_definition(g, e.name))))
-            return marked(e.name)
+            return marked(n.internal[e.name])
         if isinstance(e, Not):
             return node("negation", ex(e.arg))
         if isinstance(e, And | Or):
@@ -216,7 +213,10 @@ def formula_tree(f: s.Formula, g: Grafcet, place: dict[str, str], settle: Expr) 
 def export_pnml(
     target: Target, queries: Sequence[Query], assumption: str, templates: Path | None = None
 ) -> Export:
-    """Return the P/T net of a plan ``target`` and MCC property files for ``queries``."""
+    """Return the P/T net of a plan ``target`` and MCC property files for ``queries``.
+
+    The exported fragment (EF/AG) has the same verdict under either ``assumption``.
+    """
     problem = plan_shape_problem(target)
     if problem:
         raise ExportError(problem)
@@ -224,15 +224,11 @@ def export_pnml(
     an = analyse(g)
     n = model_names(g, an, [q.id for q in queries], with_copies=False)
     backmap: dict[str, Element] = {}
-    ids = {**n.step, **n.internal}
-    place = {k: v for k, v in ids.items()}
     for d in (n.step, n.internal, n.trans, n.prop):
         for ident in d.values():
             backmap[ident] = n.namer.backmap[ident]
     net_id, _ = mangle("g_", g.name)
     backmap[net_id] = Element("aux", "the net")
-    trace = target.trace
-    assert trace is not None
     places = [
         {
             "id": n.step[st.name],
@@ -269,7 +265,10 @@ def export_pnml(
     for row in arc_rows:
         backmap[row["id"]] = Element("aux", f"arc {row['source']} -> {row['target']}")
     settle = settled(g)
-    files = {".ReachabilityCardinality.xml": [], ".CTLCardinality.xml": []}  # type: dict[str, list[dict[str, Any]]]
+    files: dict[str, list[dict[str, Any]]] = {
+        ".ReachabilityCardinality.xml": [],
+        ".CTLCardinality.xml": [],
+    }
     exported: list[ExportedProperty] = []
     refused: list[ExportedProperty] = []
     for q in queries:
@@ -281,7 +280,7 @@ def export_pnml(
         reach = isinstance(q.formula, s.EF | s.AG) and s.is_propositional(q.formula.arg)
         kind = ("reachable" if isinstance(q.formula, s.EF) else "invariant") if reach else "ctl"
         suffix = ".ReachabilityCardinality.xml" if reach else ".CTLCardinality.xml"
-        tree = formula_tree(relativise_settled(q.formula), g, place, settle)
+        tree = formula_tree(relativise_settled(q.formula), g, n, settle)
         text = render("pnml/formula.xml.j2", {"tree": tree}, templates).strip()
         files[suffix].append(
             {"id": name, "description": xml_text(f"{q.id}: {q.text}"), "tree": tree}
@@ -310,5 +309,4 @@ def export_pnml(
         for p in exported
         if p.file == suffix
     ]
-    _ = Namer, trace, assumption
     return Export(text, companions, backmap, tuple(order + refused))

@@ -367,7 +367,7 @@ def export_smv(
         n.aux("aux_ev", "state entered by an external event")
         err = "aux_error | " if an.errors else ""
         for j in justice:
-            why = f"commands-finish: step {j.step} is left or {j.input} is true, infinitely often (events)"
+            why = f"commands-finish: infinitely often, step {j.step} inactive or {j.input} (events)"
             fair.append((f"{err}(aux_ev & (!{n.step[j.step]} | {n.input[j.input]}))", comment(why)))
     props: list[ExportedProperty] = []
     specs: list[tuple[str, str, str, str]] = []
