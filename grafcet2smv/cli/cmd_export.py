@@ -1,4 +1,4 @@
-"""``grafcet2smv export``: write a plan's or GRAFCET's model as SMV, GAL or PNML, with properties."""
+"""``grafcet2smv export``: write a plan or GRAFCET as SMV, GAL or PNML, with its properties."""
 
 from __future__ import annotations
 
