@@ -113,19 +113,30 @@ def _lanes(
     preds: dict[Node, list[Node]],
     succ: dict[Node, list[Node]],
 ) -> dict[Node, int]:
+    """Return each node's lane: depth first, so that a branch keeps its lanes to itself.
+
+    The first branch of a divergence continues in its parent's lane and every
+    further branch takes the first lane to its right that is free from its level
+    down (so branches never interleave); a
+    node where branches meet waits until all of them are placed and takes the
+    leftmost of their lanes. This draws nested selections and synchronisations
+    (the structured GRAFCETs of IEC 60848) without a link crossing a step; a
+    lane already used over a link's vertical run is never reused (a new lane
+    is opened instead), which keeps other graphs readable.
+    """
     lane: dict[Node, int] = {}
     busy: set[tuple[int, int]] = set()  # (level, lane)
-    for n in nodes:
+
+    def fresh() -> int:
+        return max(lane.values(), default=-1) + 1
+
+    def put(n: Node, desired: int) -> None:
         lv = level[n]
-        if preds[n]:
-            desired = min(lane[p] + succ[p].index(n) for p in preds[n])
-        else:
-            desired = max(lane.values(), default=-1) + 1 if lane else 0
         own = [p for p in preds[n] if carrier(g, p, n) == "dst"]
         span = range(min((level[p] + 1 for p in own), default=lv), lv + 1)
         cand = desired
-        while any((k, cand) in busy for k in span):
-            cand += 1
+        if any((k, cand) in busy for k in span):
+            cand = fresh()
         lane[n] = cand
         busy.update((k, cand) for k in span)
         for p in preds[n]:
@@ -134,4 +145,31 @@ def _lanes(
         if n[0] == "T" and len(preds[n]) > 1:
             lanes = [lane[p] for p in preds[n]] + [cand]
             busy.update((lv, k) for k in range(min(lanes), max(lanes) + 1))
+
+    for root in nodes:
+        if root in lane or preds[root]:
+            continue
+        put(root, fresh())
+        stack: list[tuple[Node, int, bool]] = [(root, 0, False)]  # node, next child, continued
+        while stack:
+            n, i, continued = stack.pop()
+            if i >= len(succ[n]):
+                continue
+            c = succ[n][i]
+            if c in lane or any(p not in lane for p in preds[c]):
+                stack.append((n, i + 1, continued))
+                continue
+            if len(preds[c]) > 1:
+                desired = min(lane[p] for p in preds[c])
+            elif continued:  # a further branch: the first lane to the right free from here down
+                desired = next(
+                    k
+                    for k in range(lane[n] + 1, fresh() + 1)
+                    if not any(lv >= level[c] for lv, kk in busy if kk == k)
+                )
+            else:
+                desired = lane[n]
+            stack.append((n, i + 1, True))
+            put(c, desired)
+            stack.append((c, 0, False))
     return lane

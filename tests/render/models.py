@@ -58,3 +58,41 @@ def sync_grafcet() -> Grafcet:
             ContinuousAction("6", "eject", Var("count")),
         ),
     )
+
+
+def machine_grafcet() -> Grafcet:
+    """Return a selection of three sequences, one holding a three-arm parallel branch, and a loop."""
+    s = [Step("0", initial=True)] + [Step(str(k)) for k in range(1, 10)]
+    t = (
+        Transition("t0a", ("0",), ("1",), conj(Var("mode_a"), Not(Var("stop")))),
+        Transition("t0b", ("0",), ("2",), Var("mode_b")),
+        Transition("t0c", ("0",), ("3",), Var("mode_c")),
+        Transition("t1", ("1",), ("4", "5", "6"), Var("ready")),
+        Transition("t4", ("4",), ("7",), Var("done_x")),
+        Transition("t57", ("5", "6", "7"), ("8",), TRUE),
+        Transition("t2", ("2",), ("8",), Var("done_b")),
+        Transition("t3", ("3",), ("9",), Var("done_c")),
+        Transition("t9", ("9",), ("8",), Var("ack")),
+        Transition("t8", ("8",), ("0",), Var("reset")),
+    )
+    inputs = (
+        "mode_a",
+        "stop",
+        "mode_b",
+        "mode_c",
+        "ready",
+        "done_x",
+        "done_b",
+        "done_c",
+        "ack",
+        "reset",
+    )
+    outs = {"4": "drill", "5": "clamp", "6": "cool", "2": "feed", "3": "sweep", "9": "alarm"}
+    return Grafcet(
+        name="machine",
+        steps=tuple(s),
+        transitions=t,
+        variables=tuple(VarDecl(n, VarKind.INPUT) for n in inputs)
+        + tuple(VarDecl(o, VarKind.OUTPUT) for o in outs.values()),
+        actions=tuple(ContinuousAction(step, o) for step, o in outs.items()),
+    )

@@ -10,8 +10,11 @@ import sys
 from pathlib import Path
 
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
-from grafcet2smv.grafcet.expr import to_text
+from grafcet2smv.grafcet.expr import Var, conj, to_text
+from grafcet2smv.grafcet.model import Grafcet, Step, Transition, VarDecl, VarKind
 from grafcet2smv.plan.model import Plan
 from grafcet2smv.render.svg import render_svg
 from grafcet2smv.transform.plan_to_grafcet import describe, plan_to_grafcet
@@ -31,7 +34,7 @@ from tests.render.helpers import (
     rect_box,
     text_box,
 )
-from tests.render.models import sync_grafcet
+from tests.render.models import machine_grafcet, sync_grafcet
 
 S = "{http://www.w3.org/2000/svg}"
 DRAWN = [
@@ -338,3 +341,119 @@ def test_example_plans_are_valid_json_for_drawing():
     for path in DRAWN:
         json.loads(path.read_text(encoding="utf-8"))
     assert NS["s"] == S.strip("{}")
+
+
+names = st.text(
+    alphabet=st.characters(blacklist_categories=("Cs",), blacklist_characters="\x00"),
+    min_size=1,
+    max_size=10,
+)
+
+
+@st.composite
+def plans(draw) -> Plan:
+    n = draw(st.integers(1, 4))
+    vids = draw(st.lists(names, min_size=n, max_size=n, unique=True))
+    sizes = [draw(st.integers(1, 5)) for _ in vids]
+    cids = draw(st.lists(names, min_size=sum(sizes), max_size=sum(sizes), unique=True))
+    missions, k = [], 0
+    for v, size in zip(vids, sizes, strict=True):
+        cmds = []
+        for _ in range(size):
+            cid = cids[k]
+            k += 1
+            others = [c for c in cids if c != cid]
+            conds = (
+                draw(st.lists(st.sampled_from(others), max_size=3, unique=True)) if others else []
+            )
+            params = draw(
+                st.dictionaries(names, st.one_of(st.floats(-1e3, 1e3), names), max_size=3)
+            )
+            cmds.append({"id": cid, "command": draw(names), "params": params, "conditions": conds})
+        missions.append({"vehicle": v, "commands": cmds})
+    vehicles = [{"id": v, "type": draw(names)} for v in vids]
+    return Plan.model_validate({"name": draw(names), "vehicles": vehicles, "missions": missions})
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(plans())
+def test_any_plan_draws_readably(plan):
+    pg = plan_to_grafcet(plan)
+    root = parse(render_svg(pg.grafcet, pg.trace, plan=plan))
+    _assert_readable(root)
+    steps = {g.get("data-step") for g in find(root, "step-group", "g")}
+    assert steps == {s.name for s in pg.grafcet.steps}
+    n_cond = sum(len(c.conditions) for c in plan.commands.values())
+    assert len(find(root, "condition", "polyline")) == n_cond
+
+
+def _assert_links_avoid_steps(root) -> None:
+    """Check that no link runs through a step (it may only end on its top or bottom edge)."""
+    boxes = [rect_box(g.find(f"{S}rect")) for g in find(root, "step-group", "g")]
+    for line in find(root, "link", "polyline"):
+        for (x1, y1), (x2, y2) in _segments(points(line)):
+            seg = (min(x1, x2), min(y1, y2), max(x1, x2), max(y1, y2))
+            for b in boxes:
+                inner = (b[0] + 0.5, b[1] + 0.5, b[2] - 0.5, b[3] - 0.5)
+                assert not overlap(
+                    (seg[0] - 0.01, seg[1] - 0.01, seg[2] + 0.01, seg[3] + 0.01), inner
+                ), (
+                    seg,
+                    b,
+                )
+
+
+@pytest.mark.parametrize("model", [sync_grafcet, machine_grafcet], ids=["press-cell", "machine"])
+def test_structured_grafcets_keep_branches_apart(model):
+    root = parse(render_svg(model()))
+    _assert_readable(root)
+    _assert_links_avoid_steps(root)
+
+
+def test_branches_of_a_selection_get_their_own_lanes():
+    root = parse(render_svg(machine_grafcet()))
+    steps = {
+        g.get("data-step"): rect_box(g.find(f"{S}rect")) for g in find(root, "step-group", "g")
+    }
+    x = {s: b[0] for s, b in steps.items()}
+    # the parallel arms 4, 5, 6 sit left of the other two sequences of the selection
+    assert x["4"] == x["1"] == x["0"] == x["8"]
+    assert x["4"] < x["5"] < x["6"] < x["2"] < x["3"] == x["9"]
+    sync = find(root, "sync", "line")
+    assert max(float(s.get("x2")) for s in sync) < x["2"]  # the double lines stop before lane 2
+
+
+@pytest.mark.parametrize("path", DRAWN, ids=lambda p: p.stem)
+def test_plan_links_avoid_steps(path):
+    _assert_links_avoid_steps(_drawing(path)[1])
+
+
+@st.composite
+def grafcets(draw):
+    """Return arbitrary (often tangled) GRAFCETs: loops, self-loops, synchronisations, selections."""
+    n = draw(st.integers(1, 8))
+    names = draw(
+        st.lists(
+            st.text("0123456789abXY_", min_size=1, max_size=6), min_size=n, max_size=n, unique=True
+        )
+    )
+    steps = tuple(Step(s, initial=(k == 0 or draw(st.booleans()))) for k, s in enumerate(names))
+    inputs = [f"i{k}" for k in range(4)]
+    trans = []
+    for k in range(draw(st.integers(1, 10))):
+        pre = draw(st.lists(st.sampled_from(names), min_size=1, max_size=2, unique=True))
+        post = draw(st.lists(st.sampled_from(names), max_size=3, unique=True))
+        rec = conj(
+            *[Var(i) for i in draw(st.lists(st.sampled_from(inputs), max_size=3, unique=True))]
+        )
+        trans.append(Transition(f"t{k}", tuple(pre), tuple(post), rec))
+    return Grafcet("random", steps, tuple(trans), tuple(VarDecl(i, VarKind.INPUT) for i in inputs))
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(grafcets())
+def test_any_grafcet_draws_without_overlapping_text(g):
+    root = parse(render_svg(g))
+    _assert_readable(root)
+    assert len(find(root, "transition", "g")) == len(g.transitions)
+    assert len(find(root, "step-group", "g")) == len(g.steps)
