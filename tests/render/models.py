@@ -61,7 +61,7 @@ def sync_grafcet() -> Grafcet:
 
 
 def machine_grafcet() -> Grafcet:
-    """Return a selection of three sequences, one holding a three-arm parallel branch, and a loop."""
+    """Return a selection of three sequences, one with a three-arm parallel branch, and a loop."""
     s = [Step("0", initial=True)] + [Step(str(k)) for k in range(1, 10)]
     t = (
         Transition("t0a", ("0",), ("1",), conj(Var("mode_a"), Not(Var("stop")))),

@@ -430,7 +430,7 @@ def test_plan_links_avoid_steps(path):
 
 @st.composite
 def grafcets(draw):
-    """Return arbitrary (often tangled) GRAFCETs: loops, self-loops, synchronisations, selections."""
+    """Return arbitrary (often tangled) GRAFCETs: loops, synchronisations, selections."""
     n = draw(st.integers(1, 8))
     names = draw(
         st.lists(
