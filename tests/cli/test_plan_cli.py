@@ -507,3 +507,19 @@ def test_warnings_do_not_stop_a_plan(tmp_path, capsys):
         rf"warning: {re.escape(str(path))}:\d+:\d+: vehicles\[2\]: vehicle 'usv' has no mission\n",
         err,
     )
+
+
+@pytest.mark.parametrize(
+    ("name", "code"),
+    [
+        ("package_handover", 0),
+        ("three_vehicles", 0),
+        ("guarded_same_target", 0),
+        ("mutual_wait", 1),
+        ("same_target", 1),
+    ],
+)
+def test_examples_show_what_their_readme_says(capsys, name, code):
+    got, out, err = _run(capsys, "verify", str(EXAMPLES / f"{name}.json"))
+    assert got == code, out + err
+    assert ("VIOLATED" in out) == (code == 1)
