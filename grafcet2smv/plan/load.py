@@ -319,7 +319,10 @@ def load_plan(path: str | Path, form: str | None = None) -> LoadedPlan:
             " (set GRAFCET2SMV_MAX_PLAN_BYTES to raise it)",
             source=source,
         )
-    raw = p.read_bytes()
+    try:
+        raw = p.read_bytes()
+    except OSError as exc:
+        raise PlanError(f"cannot read: {exc.strerror}", source=source) from None
     try:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError as exc:

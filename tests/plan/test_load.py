@@ -114,3 +114,16 @@ def test_size_limit_can_be_raised(tmp_path, monkeypatch):
         load_plan(path)
     monkeypatch.setenv("GRAFCET2SMV_MAX_PLAN_BYTES", "1000000")
     assert load_plan(path).plan.name == "package-handover"
+
+
+def test_unreadable_file_is_an_input_error(tmp_path, monkeypatch):
+    path = tmp_path / "p.json"
+    path.write_text("{}", encoding="utf-8")
+
+    def refuse(self):
+        raise PermissionError(13, "Permission denied")
+
+    monkeypatch.setattr(Path, "read_bytes", refuse)
+    with pytest.raises(PlanError) as info:
+        load_plan(path)
+    assert str(info.value) == f"{path}: cannot read: Permission denied"
