@@ -309,6 +309,7 @@ def _model(
                 "aux_cnt",
                 case(
                     [
+                        ("aux_error", "aux_cnt"),
                         ("aux_stable", "0"),
                         (f"aux_cnt < {an.bound}", "aux_cnt + 1"),
                         ("TRUE", "aux_cnt"),

@@ -64,3 +64,11 @@ def test_plan_verdicts_agree(plan: str) -> None:
 def test_grafcet_verdicts_agree(name: str) -> None:
     target = Target(GRAFCETS[name]())
     assert _compare(target, GRAFCET_CTL[name], "none") == len(GRAFCET_CTL[name])
+
+
+@pytest.mark.parametrize("name", ["conflict", "unstable", "selection"])
+def test_error_sinks_are_self_loops(name: str) -> None:
+    run = GalRun(Target(GRAFCETS[name]()), [], "none")
+    sinks = [s for s in run.seen if dict(s).get("aux_err", 0) != 0]
+    assert sinks
+    assert all(run.edges[s] == [s] for s in sinks)

@@ -25,3 +25,11 @@ def test_grafcet_stable_states_equal_reference(name: str) -> None:
     assert run.stable_projections() == ref
     if name in ("conflict", "unstable", "selection"):
         assert any(p[2] is not None for p in ref), "the model must reach an error sink"
+
+
+@pytest.mark.parametrize("name", ["conflict", "unstable", "selection"])
+def test_error_sinks_are_self_loops(name: str) -> None:
+    run = SmvRun(Target(GRAFCETS[name]()), [], "none")
+    sinks = [s for s in run.seen if dict(s).get("aux_err", 0) != 0]
+    assert sinks
+    assert all(run.edges[s] == [s] for s in sinks)
