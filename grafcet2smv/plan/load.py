@@ -99,6 +99,8 @@ def parse_json_text(text: str, source: str | None = None) -> object:
             f"malformed JSON: {exc.msg}", source=source, line=exc.lineno, column=exc.colno
         ) from None
     except (ValueError, RecursionError) as exc:  # a hook above, or Python's limits
+        if isinstance(exc, RecursionError):
+            raise PlanSyntaxError("malformed JSON: nested too deeply", source=source) from None
         found = find_problem(text)
         if found is None:
             raise PlanSyntaxError(f"malformed JSON: {exc}", source=source) from None

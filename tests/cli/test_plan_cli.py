@@ -523,3 +523,9 @@ def test_examples_show_what_their_readme_says(capsys, name, code):
     got, out, err = _run(capsys, "verify", str(EXAMPLES / f"{name}.json"))
     assert got == code, out + err
     assert ("VIOLATED" in out) == (code == 1)
+
+
+def test_json_nested_too_deeply(tmp_path, capsys):
+    path = tmp_path / "deep.json"
+    path.write_text('{"vehicles": ' + "[" * 100_000 + "]" * 100_000 + "}", encoding="utf-8")
+    assert _one_error(capsys, path) == f"error: {path}: malformed JSON: nested too deeply"
