@@ -425,7 +425,9 @@ def _legend(g: Grafcet, trace: TraceMap | None, conds: list[_Condition]) -> list
     setters: dict[str, list[str]] = {}
     for a in g.stored_actions:
         arrow = "↓" if a.when == "deactivation" else "↑"
-        setters.setdefault(a.variable, []).append(f"{arrow} step {a.step} ({to_text(a.value)})")
+        setters.setdefault(a.variable, []).append(
+            f":= {to_text(a.value)} on {a.when} of step {a.step} ({arrow})"
+        )
     for v in g.internals:
         if trace is not None and v.name in trace.variables:
             o = trace.variables[v.name]
@@ -439,7 +441,7 @@ def _legend(g: Grafcet, trace: TraceMap | None, conds: list[_Condition]) -> list
         else:
             sets = "; ".join(setters.get(v.name, [])) or "never set"
             reads = ", ".join(readers.get(v.name, [])) or "no transition"
-            lines.append(f"{v.name}: set on {sets}; read by {reads}")
+            lines.append(f"{v.name} {sets}; read by {reads}")
     return [printable(x) for x in lines]
 
 
