@@ -1,4 +1,4 @@
-"""The project's conformance corpus (tests/check/corpus.py), decided on the SMV, GAL and PNML exports."""
+"""The conformance corpus (tests/check/corpus.py), decided on the SMV, GAL and PNML exports."""
 
 from __future__ import annotations
 
