@@ -98,9 +98,9 @@ def parse_json_text(text: str, source: str | None = None) -> object:
         raise PlanSyntaxError(
             f"malformed JSON: {exc.msg}", source=source, line=exc.lineno, column=exc.colno
         ) from None
-    except (ValueError, RecursionError) as exc:  # a hook above, or Python's limits
-        if isinstance(exc, RecursionError):
-            raise PlanSyntaxError("malformed JSON: nested too deeply", source=source) from None
+    except RecursionError:
+        raise PlanSyntaxError("malformed JSON: nested too deeply", source=source) from None
+    except ValueError as exc:  # a hook above, or Python's integer size limit
         found = find_problem(text)
         if found is None:
             raise PlanSyntaxError(f"malformed JSON: {exc}", source=source) from None

@@ -127,3 +127,16 @@ def test_unreadable_file_is_an_input_error(tmp_path, monkeypatch):
     with pytest.raises(PlanError) as info:
         load_plan(path)
     assert str(info.value) == f"{path}: cannot read: Permission denied"
+
+
+def test_other_errors_are_counted_once_each():
+    text = (EXAMPLES / "package_handover.json").read_text(encoding="utf-8")
+    bad = text.replace('"type": "UGV"', '"type": 5').replace('"type": "UAV"', '"type": 6')
+    with pytest.raises(PlanError) as info:
+        parse_plan_json(bad)
+    assert info.value.path == "vehicles[0].type"
+    assert info.value.message == "must be a valid string (and 1 more error)"
+    one = text.replace('"vel": 1.0', '"vel": [1]', 1)  # four union members fail, one error
+    with pytest.raises(PlanError) as info:
+        parse_plan_json(one)
+    assert info.value.message == "must be a number, a string or a boolean"
