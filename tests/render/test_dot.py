@@ -35,6 +35,9 @@ def test_handover_graph_structure():
     assert "ugv (UGV)" in strings and "uav (UAV)" in strings
     assert "driveTo(pos_x=2.0, pos_y=3.0, vel=1.0)" in strings
     assert "↓ ugv_dropDone := 1" in strings
+    # the stored action is drawn after the continuous one, in a row
+    assert re.search(r'"S5A0" -> "S5A1"', dot) and not re.search(r'"S5" -> "S5A1"', dot)
+    assert re.search(r'"T8R" \[shape=plaintext, label="ugv_dropDone"', dot)
     assert "ugv_dropDone" in strings and "1" in strings
     (cond,) = [line for line in dot.splitlines() if "style=dashed" in line]
     src, dst = QUOTED.findall(cond)[:2]
@@ -45,8 +48,9 @@ def test_handover_graph_structure():
 def test_no_final_transition_has_a_successor():
     pg = plan_grafcet(EXAMPLES / "package_handover.json")
     dot = render_dot(pg.grafcet, pg.trace, plan=pg.plan)
-    edges = re.findall(r'^\s*"(\w+)" -> "(\w+)"', dot, re.M)
+    edges = re.findall(r'^\s*"(\w+)" -> "(\w+)"(?! \[style=invis)', dot, re.M)
     sources = {a for a, _ in edges}
+    assert ("T7", "T7R") not in edges  # the label beside the bar is no successor
     assert "T7" not in sources and "T15" not in sources  # t17, t27
     assert ("T6", "S7") in edges
 
