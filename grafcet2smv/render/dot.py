@@ -1,8 +1,8 @@
 """Return the Graphviz DOT graph of a GRAFCET from the template templates/dot/.
 
 Steps are square nodes (initial ones double-framed), transitions small black
-bars with the receptivity in a text node beside them, actions boxes in a row on the rank of
-their step, condition variables dashed arrows. Node ids are derived from the
+bars with the receptivity in a text node beside them, actions boxes in a row
+on the rank of their step, condition variables dashed arrows. Node ids are derived from the
 position of the element in the model, never from user text; every value the
 template writes is escaped for a DOT double-quoted string.
 """
