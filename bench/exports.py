@@ -1,6 +1,6 @@
 """Time the SMV, GAL and PNML exports (model + default library properties) on generated plans.
 
-    .venv/bin/python bench/exports.py            # handover, 4x10, 8x20, 16x40
+.venv/bin/python bench/exports.py            # handover, 4x10, 8x20, 16x40
 """
 
 from __future__ import annotations
@@ -42,7 +42,8 @@ def main(runs: int = 5) -> None:
                 ex = fn(target, qs, "commands-finish")
                 times.append(time.perf_counter() - t0)
                 size = len(ex.text) + sum(len(t) for t in ex.companions.values())
-            cells.append(f"{label} {statistics.median(times) * 1000:.0f} ms ({size / 1024:.0f} KiB)")
+            ms = statistics.median(times) * 1000
+            cells.append(f"{label} {ms:.0f} ms ({size / 1024:.0f} KiB)")
         steps = len(pg.grafcet.steps)
         print(f"{name:>8}: {steps} steps, {len(qs)} properties; " + ", ".join(cells))
 
