@@ -464,8 +464,7 @@ def layout(g: Grafcet, trace: TraceMap | None = None, plan: Plan | None = None) 
     conds = _conditions(g, geom0)
     tracks, channel, ends = _gutters(conds, len(cols))
     gutter_w = {i: GUTTER + TRACK * len(ts) for i, ts in tracks.items()}
-    gutter_w[0] = (TRACK * len(tracks[0]) + 10) if tracks[0] else 0.0
-    x = MARGIN + gutter_w[0]
+    x = MARGIN  # arrows never use the gutter left of the first column
     gutter_x: dict[int, float] = {0: MARGIN}
     for i, col in enumerate(cols):
         col.left = x
@@ -497,30 +496,23 @@ def layout(g: Grafcet, trace: TraceMap | None = None, plan: Plan | None = None) 
     _place_nodes(g, cols, top, geom, steps, actions, bars, connectors)
     links, syncs, chevrons = _links(g, cols, geom)
 
+    def track_x(gutter: int, arrow: int) -> float:
+        # gutters between columns hold their tracks centred; the last one, right of all
+        start = gutter_x[gutter] + (GUTTER / 2 if gutter < len(cols) else 6)
+        return start + TRACK * tracks[gutter].index(arrow)
+
     cond_lines: list[Polyline] = []
     for i, c in enumerate(conds):
         gs, gd = ends[i]
-        xs = (
-            gutter_x[gs] + GUTTER / 2 + TRACK * tracks[gs].index(i)
-            if gs < len(cols)
-            else gutter_x[gs] + 6 + TRACK * tracks[gs].index(i)
-        )
-        sx, sy = geom.stored_box.get((c.step, c.var), (0.0, 0.0))
+        xs = track_x(gs, i)
+        sx, sy = geom.stored_box[(c.step, c.var)]
         bx, by, text_right = geom.bar[c.transition]
-        if c.dst_col > c.src_col:
-            end = (bx - BAR_W / 2 - 2, by)
-        else:
-            end = (text_right + 4, by)
+        # into the bar from the left when the reader is to the right, else to its text
+        end = (bx - BAR_W / 2 - 2, by) if c.dst_col > c.src_col else (text_right + 4, by)
         if gd == gs:
             pts: tuple[Point, ...] = ((sx, sy), (xs, sy), (xs, by), end)
-        else:
-            if gd == 0:
-                xd = MARGIN + 5 + TRACK * tracks[gd].index(i)
-            elif gd < len(cols):
-                xd = gutter_x[gd] + GUTTER / 2 + TRACK * tracks[gd].index(i)
-            else:
-                xd = gutter_x[gd] + 6 + TRACK * tracks[gd].index(i)
-            yc = channel_top + 8 + 6 * channel.index(i)
+        else:  # up to the channel under the column heads, across, and down
+            xd, yc = track_x(gd, i), channel_top + 8 + 6 * channel.index(i)
             pts = ((sx, sy), (xs, sy), (xs, yc), (xd, yc), (xd, by), end)
         cond_lines.append(
             Polyline(pts, "condition", printable(f"{c.var}: step {c.step} -> {c.transition}"))
