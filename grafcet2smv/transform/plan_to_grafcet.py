@@ -109,7 +109,8 @@ def describe(cmd: Command) -> str:
 
 def plan_to_grafcet(plan: Plan) -> PlanGrafcet:
     """Return the GRAFCET of ``plan`` with its trace map."""
-    awaited = sorted({d for c in plan.commands.values() for d in c.conditions}, key=list(plan.commands).index)
+    order = {cid: k for k, cid in enumerate(plan.commands)}
+    awaited = sorted({d for c in plan.commands.values() for d in c.conditions}, key=order.__getitem__)
     width = len(str(max(len(m.commands) for m in plan.missions)))
     steps: list[Step] = []
     transitions: list[Transition] = []
@@ -140,16 +141,17 @@ def plan_to_grafcet(plan: Plan) -> PlanGrafcet:
         for k, cmd in enumerate(mission.commands, start=1):
             s = step_name(i, k, width)
             names.append(s)
-            steps.append(Step(s, comment=f"{veh}: {cmd.id} ({describe(cmd)})"))
+            text = describe(cmd)
+            steps.append(Step(s, comment=f"{veh}: {cmd.id} ({text})"))
             s_origin[s] = StepOrigin(mi, veh, cmd.id, k)
             command_step[cmd.id] = s
             fin, out = f"{cmd.id}Finished", f"{cmd.id}Cmd"
             command_input[cmd.id], command_output[cmd.id] = fin, out
             inputs.append(VarDecl(fin, VarKind.INPUT, comment=f"{cmd.id} has finished"))
-            outputs.append(VarDecl(out, VarKind.OUTPUT, comment=describe(cmd)))
+            outputs.append(VarDecl(out, VarKind.OUTPUT, comment=text))
             v_origin[fin] = VariableOrigin("finished", cmd.id)
             v_origin[out] = VariableOrigin("command", cmd.id)
-            actions.append(ContinuousAction(s, out, TRUE, label=describe(cmd)))
+            actions.append(ContinuousAction(s, out, TRUE, label=text))
             if cmd.id in cond_var:
                 actions.append(
                     StoredAction(s, cond_var[cmd.id], Const(True), "deactivation", label=f"{cond_var[cmd.id]} := 1")
