@@ -36,11 +36,21 @@ def _atom(func: str) -> object:
 
 
 def _join(op: str) -> object:
+    """Return a filter joining formulas with ``op`` as a balanced tree (parsers recurse on depth)."""
+
+    def tree(parts: list[str]) -> str:
+        if len(parts) == 1:
+            return parts[0]
+        mid = len(parts) // 2
+        return f"({tree(parts[:mid])} {op} {tree(parts[mid:])})"
+
     def join(items: Iterable[object]) -> str:
         parts = [str(i) for i in items]
         if not parts:
             return "TRUE" if op == "&" else "FALSE"
-        return parts[0] if len(parts) == 1 else "(" + f" {op} ".join(parts) + ")"
+        if len(parts) <= 8:
+            return parts[0] if len(parts) == 1 else "(" + f" {op} ".join(parts) + ")"
+        return tree(parts)
 
     return join
 

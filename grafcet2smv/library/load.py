@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -22,13 +22,14 @@ class Vocabulary:
     """Command names by category, and the category of each command name."""
 
     categories: dict[str, tuple[str, ...]]
+    index: dict[str, str] = field(default_factory=dict, compare=False, repr=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "index", {n: cat for cat, names in self.categories.items() for n in names})
 
     def category_of(self, command: str) -> str | None:
         """Return the category of a command name, or None if it is not in the vocabulary."""
-        for cat, names in self.categories.items():
-            if command in names:
-                return cat
-        return None
+        return self.index.get(command)
 
 
 @dataclass(frozen=True)

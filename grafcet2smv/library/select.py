@@ -10,6 +10,7 @@ hovers over it (spec/plan-format.md).
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 
 from ..plan.model import Command, Plan
@@ -60,7 +61,11 @@ def _related(plan: Plan, a: Command, b: Command, relations: tuple[str, ...]) -> 
 
 def bindings(sel: Selector, plan: Plan, vocab: Vocabulary) -> list[Binding]:
     """Return the bindings of ``sel`` in ``plan``, in plan order."""
-    vehicle_of = {c.id: m.vehicle for m in plan.missions for c in m.commands}
+    missions, mission_of = plan.missions, plan.mission_of
+
+    def vehicle(cid: str) -> str:
+        return missions[mission_of[cid]].vehicle
+
     if sel.scope == "plan":
         vehicles = tuple(m.vehicle for m in plan.missions)
         awaited = sorted(
@@ -82,7 +87,7 @@ def bindings(sel: Selector, plan: Plan, vocab: Vocabulary) -> list[Binding]:
     if sel.scope == "command":
         f = CommandFilter(category=sel.category, command=sel.command)
         return [
-            Binding((c.id,), (c.id,), (vehicle_of[c.id],), {"c": c.id, "v": vehicle_of[c.id]})
+            Binding((c.id,), (c.id,), (vehicle(c.id),), {"c": c.id, "v": vehicle(c.id)})
             for c in plan.commands.values()
             if _matches(c, f, vocab)
         ]
@@ -95,24 +100,87 @@ def bindings(sel: Selector, plan: Plan, vocab: Vocabulary) -> list[Binding]:
             Binding(
                 (d,),
                 (d, *waiters[d]),
-                (vehicle_of[d],),
-                {"c": d, "var": f"{d}Done", "waiters": waiters[d], "v": vehicle_of[d]},
+                (vehicle(d),),
+                {"c": d, "var": f"{d}Done", "waiters": waiters[d], "v": vehicle(d)},
             )
             for d in plan.commands
             if d in waiters
         ]
     assert sel.first is not None and sel.second is not None
-    cmds = list(plan.commands.values())
+    index = {cid: n for n, cid in enumerate(plan.commands)}
+    firsts = [c for c in plan.commands.values() if _matches(c, sel.first, vocab)]
+    seconds = [c for c in plan.commands.values() if _matches(c, sel.second, vocab)]
     symmetric = sel.first == sel.second and "second-after-first" not in sel.relation
-    out = []
-    for i, a in enumerate(cmds):
-        if not _matches(a, sel.first, vocab):
-            continue
-        for j, b in enumerate(cmds):
-            if i == j or (symmetric and j < i) or not _matches(b, sel.second, vocab):
+    found: list[tuple[int, int]] = []
+    for a, candidates in _candidates(sel, plan, firsts, seconds):
+        for b in candidates:
+            if a.id == b.id or (symmetric and index[b.id] < index[a.id]):
                 continue
             if _related(plan, a, b, sel.relation):
-                va, vb = vehicle_of[a.id], vehicle_of[b.id]
-                ctx = {"a": a.id, "b": b.id, "va": va, "vb": vb}
-                out.append(Binding((a.id, b.id), (a.id, b.id), tuple(dict.fromkeys((va, vb))), ctx))
+                found.append((index[a.id], index[b.id]))
+    cmds = list(plan.commands.values())
+    out = []
+    for i, j in sorted(set(found)):
+        a, b = cmds[i], cmds[j]
+        va, vb = vehicle(a.id), vehicle(b.id)
+        ctx = {"a": a.id, "b": b.id, "va": va, "vb": vb}
+        out.append(Binding((a.id, b.id), (a.id, b.id), tuple(dict.fromkeys((va, vb))), ctx))
     return out
+
+
+def _candidates(
+    sel: Selector, plan: Plan, firsts: list[Command], seconds: list[Command]
+) -> Iterator[tuple[Command, list[Command]]]:
+    """Return, for each first command, the second commands that may be related to it (a superset)."""
+    rel = set(sel.relation)
+    if rel & {"same-mission", "second-after-first"}:
+        by_mission: dict[int, list[Command]] = {}
+        for b in seconds:
+            by_mission.setdefault(plan.mission_of[b.id], []).append(b)
+        for a in firsts:
+            yield a, by_mission.get(plan.mission_of[a.id], [])
+    elif "same-object" in rel:
+        by_object: dict[str, list[Command]] = {}
+        for b in seconds:
+            if b.object is not None:
+                by_object.setdefault(b.object, []).append(b)
+        for a in firsts:
+            yield a, by_object.get(a.object, []) if a.object is not None else []
+    elif "same-place" in rel:
+        yield from _close_pairs(plan, firsts, seconds)
+    else:
+        for a in firsts:
+            yield a, seconds
+
+
+def _close_pairs(
+    plan: Plan, firsts: list[Command], seconds: list[Command]
+) -> Iterator[tuple[Command, list[Command]]]:
+    """Return the pairs of motion targets of different missions at the same place, by a sweep along x."""
+    sd = plan.safety_distance
+    mission_of = plan.mission_of
+    first_ids = {c.id for c in firsts}
+    second_ids = {c.id for c in seconds}
+    points = sorted(
+        (t[0], t[1], n, c)
+        for n, c in enumerate({c.id: c for c in [*firsts, *seconds]}.values())
+        if (t := c.target) is not None
+    )
+    near: dict[str, list[Command]] = {}
+    by_id: dict[str, Command] = {}
+    for i, (xp, yp, _, p) in enumerate(points):
+        mp = mission_of[p.id]
+        for j in range(i + 1, len(points)):
+            xq, yq, _, q = points[j]
+            if xq - xp > sd:
+                break
+            if mission_of[q.id] == mp:
+                continue
+            d = math.dist((xp, yp), (xq, yq))
+            if d == 0.0 or d < sd:
+                for a, b in ((p, q), (q, p)):
+                    if a.id in first_ids and b.id in second_ids:
+                        near.setdefault(a.id, []).append(b)
+                        by_id[a.id] = a
+    for aid, bs in near.items():
+        yield by_id[aid], bs

@@ -98,7 +98,7 @@ class Decider:
             return None
         return trace_to(self.hb, self.pg, target, kind=kind, then=then, loop=loop)
 
-    def decide(self, iid: str, f: s.Formula, assumption: str) -> Result | None:
+    def decide(self, iid: str, f: s.Formula, assumption: str, text: str | None = None) -> Result | None:
         """Return the verdict of ``f`` (as written), or None if this analysis does not decide it exactly."""
         t0 = time.perf_counter()
         out = self._decide(f, assumption)
@@ -107,7 +107,7 @@ class Decider:
         status, message, trace = out
         return Result(
             iid,
-            s.to_text(f),
+            text if text is not None else s.to_text(f),
             status,
             BACKEND,
             assumption,
@@ -159,7 +159,7 @@ class Decider:
                 dead = [x for x in pts if not hb.is_live(x)]
                 if dead:
                     return Status.VIOLATED, _blocked(hb, dead), None
-                return Status.HOLDS, "reachable", self._trace(hb.closure(pts), "witness")
+                return Status.HOLDS, "reachable", None
         if isinstance(f, s.AG) and isinstance(f.arg, s.EF):
             pts = _points(f.arg.arg, hb, self.pg)
             if pts is not None:

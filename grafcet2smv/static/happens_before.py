@@ -21,6 +21,7 @@ precedence query.
 
 from __future__ import annotations
 
+from collections import deque
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
@@ -45,11 +46,20 @@ class HappensBefore:
     vehicles: tuple[str, ...]
     offset: tuple[int, ...]  # node of P(m, 1)
     where: dict[str, tuple[int, int]]  # command -> (mission, k from 1)
-    cpred: tuple[tuple[int, ...], ...]  # node -> condition predecessors
-    csucc: tuple[tuple[int, ...], ...]  # node -> condition successors
+    cpreds: dict[int, tuple[int, ...]]  # node -> condition predecessors (only nodes that have some)
+    csuccs: dict[int, tuple[int, ...]]  # node -> condition successors (only nodes that have some)
     mission_of_node: tuple[int, ...]
-    order: tuple[int, ...]  # live nodes, topologically sorted
+    order: tuple[int, ...]  # live nodes, topologically sorted (breadth first)
     live: bytes  # 1 where live
+    rank: tuple[int, ...]  # index in ``order``; -1 for dead points
+
+    def cpred(self, x: int) -> tuple[int, ...]:
+        """Return the points x waits for through conditions (E(d) for each condition d of x's command)."""
+        return self.cpreds.get(x, ())
+
+    def csucc(self, x: int) -> tuple[int, ...]:
+        """Return the points that wait for x through conditions."""
+        return self.csuccs.get(x, ())
 
     @property
     def size(self) -> int:
@@ -113,13 +123,43 @@ class HappensBefore:
                 return reach
             base = self.offset[m]
             for j in range(lo + 1, k + 1):
-                stack.extend(self.cpred[base + j - 1])
+                stack.extend(self.cpreds.get(base + j - 1, ()))
         return reach
 
     def precedes(self, x: int, y: int) -> bool:
-        """Return True if point x must happen before (or with) point y."""
-        m, k = self.mission_of_node[x], self.k_of(x)
-        return self.ancestors([y], stop=(m, k)).get(m, 0) >= k
+        """Return True if point x must happen before (or with) point y.
+
+        Backward search from y; between live points it skips every point ranked
+        before x in the topological order (such a point cannot have x as an
+        ancestor), so a query costs the points between x and y, not all of y's past.
+        """
+        rx, ry = self.rank[x], self.rank[y]
+        if rx < 0 or ry < 0:
+            m, k = self.mission_of_node[x], self.k_of(x)
+            return self.ancestors([y], stop=(m, k)).get(m, 0) >= k
+        if rx > ry:
+            return False
+        mx, kx = self.mission_of_node[x], self.k_of(x)
+        rank, offset, cpreds, mission_of = self.rank, self.offset, self.cpreds, self.mission_of_node
+        reach: dict[int, int] = {}
+        stack = [y]
+        while stack:
+            z = stack.pop()
+            m = mission_of[z]
+            base = offset[m]
+            k = z - base + 1
+            lo = reach.get(m, 0)
+            if k <= lo:
+                continue
+            if m == mx and k >= kx:
+                return True
+            reach[m] = k
+            for j in range(k, lo, -1):
+                node = base + j - 1
+                if rank[node] < rx:
+                    break
+                stack.extend(cpreds.get(node, ()))
+        return False
 
     def may_overlap(self, a: str, b: str) -> bool:
         """Return True if commands a and b are active together in some reachable stable situation."""
@@ -137,7 +177,7 @@ class HappensBefore:
         for m, k in reach.items():
             done.update(range(self.offset[m], self.offset[m] + k))
         for m in range(len(self.commands)):  # urgency: P(m, 1) happens once its conditions have
-            if reach.get(m, 0) == 0 and all(p in done for p in self.cpred[self.offset[m]]):
+            if reach.get(m, 0) == 0 and all(p in done for p in self.cpred(self.offset[m])):
                 reach[m] = 1
         return reach
 
@@ -169,7 +209,7 @@ class HappensBefore:
     def _succ(self, x: int) -> list[int]:
         m = self.mission_of_node[x]
         nxt = [x + 1] if self.k_of(x) <= len(self.commands[m]) else []
-        return nxt + list(self.csucc[x])
+        return nxt + list(self.csucc(x))
 
     def _waits(self, nodes: Sequence[int]) -> list[Wait]:
         """Return the condition edges of a cycle given as its nodes in order."""
@@ -178,7 +218,7 @@ class HappensBefore:
         waits: list[tuple[str, str]] = []
         for x, y in edges:
             mission_edge = y == x + 1 and self.mission_of_node[x] == self.mission_of_node[y]
-            if y in self.csucc[x] and not mission_edge:
+            if y in self.csucc(x) and not mission_edge:
                 awaited = self.commands[self.mission_of_node[x]][self.k_of(x) - 2]
                 waiter = self.commands[self.mission_of_node[y]][self.k_of(y) - 1]
                 waits.append((waiter, awaited))
@@ -199,8 +239,8 @@ def build(plan: Plan) -> HappensBefore:
         for k, cid in enumerate(cmds, start=1):
             where[cid] = (m, k)
         total += len(cmds) + 1
-    cpred: list[list[int]] = [[] for _ in range(total)]
-    csucc: list[list[int]] = [[] for _ in range(total)]
+    cpred: dict[int, list[int]] = {}
+    csucc: dict[int, list[int]] = {}
     for mission in plan.missions:
         for c in mission.commands:
             if not c.conditions:
@@ -210,41 +250,43 @@ def build(plan: Plan) -> HappensBefore:
             for d in c.conditions:
                 md, kd = where[d]
                 e = offset[md] + kd  # E(d) = P(md, kd + 1)
-                cpred[s].append(e)
-                csucc[e].append(s)
-    indeg = [len(p) for p in cpred]
-    for m, cmds in enumerate(commands):
-        for j in range(1, len(cmds) + 1):
-            indeg[offset[m] + j] += 1
-    last = set(offset[m] + len(cmds) for m, cmds in enumerate(commands))
-    stack = [x for x in range(total) if indeg[x] == 0]
+                cpred.setdefault(s, []).append(e)
+                csucc.setdefault(e, []).append(s)
+    # Kahn: a point is removed once its mission predecessor and its condition points are
+    indeg = [0 if k == 0 else 1 for cmds in commands for k in range(len(cmds) + 1)]
+    for x, preds in cpred.items():
+        indeg[x] += len(preds)
+    last = {offset[m] + len(cmds) for m, cmds in enumerate(commands)}
+    queue = deque(x for x in range(total) if indeg[x] == 0)
     order: list[int] = []
-    while stack:
-        x = stack.pop()
+    while queue:
+        x = queue.popleft()
         order.append(x)
-        succ = csucc[x]
         if x not in last:
             indeg[x + 1] -= 1
             if indeg[x + 1] == 0:
-                stack.append(x + 1)
-        for y in succ:
+                queue.append(x + 1)
+        for y in csucc.get(x, ()):
             indeg[y] -= 1
             if indeg[y] == 0:
-                stack.append(y)
+                queue.append(y)
     live = bytearray(total)
-    for x in order:
+    rank = [-1] * total
+    for i, x in enumerate(order):
         live[x] = 1
+        rank[x] = i
     return HappensBefore(
         plan,
         commands,
         vehicles,
         tuple(offset),
         where,
-        tuple(tuple(p) for p in cpred),
-        tuple(tuple(s) for s in csucc),
+        {x: tuple(p) for x, p in cpred.items()},
+        {x: tuple(p) for x, p in csucc.items()},
         tuple(mission_of_node),
         tuple(order),
         bytes(live),
+        tuple(rank),
     )
 
 

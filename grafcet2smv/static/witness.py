@@ -36,7 +36,7 @@ def _forced(hb: HappensBefore, pos: list[int], candidates: range | tuple[int, ..
     """Start the missions among ``candidates`` whose first command's conditions have all finished."""
     for m in candidates:
         if pos[m] == 0 and all(
-            pos[hb.mission_of_node[p]] >= hb.k_of(p) for p in hb.cpred[hb.offset[m]]
+            pos[hb.mission_of_node[p]] >= hb.k_of(p) for p in hb.cpred(hb.offset[m])
         ):
             pos[m] = 1
 
@@ -68,7 +68,7 @@ def trace_to(
                 continue
             fin = pg.trace.command_input[hb.commands[m][k - 2]]
             pos[m] = k
-            _forced(hb, pos, tuple(hb.mission_of_node[y] for y in hb.csucc[x] if hb.k_of(y) == 1))
+            _forced(hb, pos, tuple(hb.mission_of_node[y] for y in hb.csucc(x) if hb.k_of(y) == 1))
             states.append(_state(hb, pg, pos, frozenset([fin]), False))
     loop_start = None
     if loop is not None:

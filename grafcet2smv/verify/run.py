@@ -22,7 +22,7 @@ from ..library.load import Library, LoadedPattern, load_library
 from ..plan.load import LoadedPlan, load_plan
 from ..static.decide import Decider
 from ..static.happens_before import HappensBefore, build, describe_cycle
-from ..static.structural import check_structure
+from ..static.structural import Index, check_structure
 from ..static.witness import everything_live, trace_to
 from ..transform.plan_to_grafcet import PlanGrafcet, plan_to_grafcet
 from .explain import explain_trace
@@ -253,6 +253,7 @@ def verify_plan(
     instances = _select(lib, opts.properties, lambda chosen: instantiate(lib, pg, chosen))
     hb = build(pg.plan)
     decider = Decider(pg, hb)
+    index = Index.of(pg, lib.vocabulary)
     engine = "both" if opts.cross_check else opts.engine
     results: dict[str, Result] = {}
     crosses: dict[str, Result] = {}
@@ -272,6 +273,7 @@ def verify_plan(
                 lib.vocabulary,
                 vehicle=b.vehicles[0] if p.select.scope == "mission" else None,
                 command=b.commands[0] if p.select.scope == "command" else None,
+                index=index,
             )
             results[inst.id] = Result(
                 inst.id,
@@ -292,7 +294,7 @@ def verify_plan(
             continue
         assert inst.parsed is not None and inst.formula is not None
         assumption = opts.assume or inst.assume
-        static = decider.decide(inst.id, inst.parsed, assumption) if engine != "mc" else None
+        static = decider.decide(inst.id, inst.parsed, assumption, inst.text) if engine != "mc" else None
         if engine == "static":
             results[inst.id] = static or Result(
                 inst.id,

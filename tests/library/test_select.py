@@ -100,3 +100,29 @@ def test_condition_and_mission_scopes() -> None:
     assert [(b.context["first"], b.context["last"]) for b in missions] == [("a", "b"), ("c", "d")]
     cmds = bindings(Selector(scope="command", category=("begin",)), p, VOCAB)
     assert [b.key for b in cmds] == [("a",), ("c",)]
+
+
+def test_indexed_pair_search_equals_brute_force() -> None:
+    import itertools
+    import random
+
+    from grafcet2smv.library.select import _related
+
+    for seed in range(60):
+        rng = random.Random(seed)
+        missions = []
+        for m in range(rng.randint(2, 4)):
+            cmds = []
+            for k in range(rng.randint(1, 5)):
+                kind = rng.choice(["driveTo", "grab", "drop"])
+                if kind == "driveTo":
+                    cmd = motion(f"m{m}k{k}", rng.choice([0.0, 0.3, 1.0, 1.2]), rng.choice([0.0, 0.4, 2.0]))
+                else:
+                    cmd = {"id": f"m{m}k{k}", "command": kind, "params": {"object": rng.choice("ab")}}
+                cmds.append(cmd)
+            missions.append(cmds)
+        p = plan(rng.choice([0.0, 0.5, 1.0]), *missions)
+        for cat, rel in (("motion", ("different-vehicles", "same-place")), ("pick", ("different-vehicles", "same-object"))):
+            cmds = [c for c in p.commands.values() if VOCAB.category_of(c.command) == cat]
+            brute = [(a.id, b.id) for a, b in itertools.combinations(cmds, 2) if _related(p, a, b, rel)]
+            assert pairs(p, rel, cat) == brute, seed

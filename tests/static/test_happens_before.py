@@ -65,3 +65,16 @@ def test_urgent_first_commands_are_in_the_closure() -> None:
     # once a finishes, b starts in the same event (its initial step needs no input)
     hb = build(plan([("a", []), ("a2", [])], [("b", ["a"])]))
     assert hb.closure([hb.start("a2")]) == {0: 2, 1: 1}
+
+
+def test_pruned_precedence_equals_full_ancestor_search() -> None:
+    from tests.static.plans import random_plan
+
+    for seed in range(150):
+        p = random_plan(seed, max_missions=4, max_len=4, max_total=12)
+        hb = build(p)
+        for x in range(hb.size):
+            for y in range(hb.size):
+                m, k = hb.mission_of_node[x], hb.k_of(x)
+                full = hb.ancestors([y]).get(m, 0) >= k
+                assert hb.precedes(x, y) == full, (seed, x, y)

@@ -5,7 +5,7 @@ from __future__ import annotations
 from grafcet2smv.library.load import load_library
 from grafcet2smv.library.model import StructuralCheck
 from grafcet2smv.plan.model import Plan
-from grafcet2smv.static.structural import check_structure, dfs
+from grafcet2smv.static.structural import Index, check_structure
 from grafcet2smv.transform.plan_to_grafcet import plan_to_grafcet
 
 VOCAB = load_library().vocabulary
@@ -31,9 +31,8 @@ def test_dfs_visits_the_mission_in_order() -> None:
     pg = pg_of(
         [("t", "takeOff", {}), ("f", "flyTo", {"pos_x": 1.0, "pos_y": 1.0}), ("l", "land", {})]
     )
-    assert list(dfs(pg.grafcet, pg.trace.mission_steps["v"][0])) == list(
-        pg.trace.mission_steps["v"][1:]
-    )
+    ix = Index.of(pg, VOCAB)
+    assert list(ix.dfs(pg.trace.mission_steps["v"][0])) == list(pg.trace.mission_steps["v"][1:])
 
 
 def test_first_and_last_command() -> None:

@@ -1,0 +1,145 @@
+"""Benchmark: the static analyses of a plan of 1,000 vehicles x 100 commands (target: under 2 s).
+
+    .venv/bin/python bench/static.py [VEHICLES] [COMMANDS]
+
+The plan is a pipeline: command k of vehicle v waits for command k of vehicle
+v-1 with probability 0.3 (acyclic), and every vehicle drives to its own
+place except every 10th, which shares a place with the vehicle before it.
+Timed: happens-before graph and liveness (Kahn), cycle search, the
+mutual-exclusion decision of every same-place pair (with its pair search),
+EF of every condition variable, AG EF / AF all-ended, and the structural
+checks of every mission. Not timed: building the Plan and its GRAFCET, and parsing the formulas
+(done once per property by the library's instantiation).
+"""
+
+from __future__ import annotations
+
+import gc
+import random
+import sys
+import time
+
+from grafcet2smv.ctl.parser import parse_ctl
+from grafcet2smv.library import load_library
+from grafcet2smv.library.instantiate import environment
+from grafcet2smv.library.model import CommandFilter, Selector, StructuralCheck
+from grafcet2smv.library.select import bindings
+from grafcet2smv.plan.model import Plan
+from grafcet2smv.static.decide import Decider
+from grafcet2smv.static.happens_before import build
+from grafcet2smv.static.structural import Index, check_structure
+from grafcet2smv.transform.plan_to_grafcet import plan_to_grafcet
+
+
+def make_plan(vehicles: int, commands: int, shape: str = "teams", seed: int = 1) -> Plan:
+    """Return a benchmark plan.
+
+    ``teams``: vehicles work in teams of 10; in a team, vehicle i's command k
+    waits for command k of vehicle i-1 with probability 0.3, and each team hands
+    over to the next through one condition; vehicle i shares one place (its
+    command 50) with vehicle i-1, guarded by a condition every other time.
+    ``pipeline``: every vehicle's command k waits for command k of the vehicle
+    before it with probability 0.3 (the whole fleet is one chain of waits) —
+    the worst case for the precedence queries.
+    """
+    rng = random.Random(seed)
+    missions = []
+    for v in range(vehicles):
+        cmds: list[dict[str, object]] = [{"id": f"v{v}_0", "command": "start"}]
+        for k in range(1, commands - 1):
+            x, y = float(v * 1000 + k), 0.0
+            if k == commands // 2 and v % 10:
+                x = float((v - 1) * 1000 + k)  # meets the previous vehicle there
+            cmd: dict[str, object] = {"id": f"v{v}_{k}", "command": "driveTo",
+                                      "params": {"pos_x": x, "pos_y": y, "vel": 1.0}}
+            conds = []
+            chained = v % 10 != 0 if shape == "teams" else v > 0
+            if chained and rng.random() < 0.3:
+                conds.append(f"v{v - 1}_{k}")
+            if shape == "teams" and k == commands // 2 and v % 10 and v % 2:
+                conds.append(f"v{v - 1}_{k}")  # the guarded handovers
+            if shape == "teams" and v % 10 == 0 and v > 0 and k == 1:
+                conds.append(f"v{v - 1}_{commands - 2}")  # team-to-team handover
+            if conds:
+                cmd["conditions"] = sorted(set(conds))
+            cmds.append(cmd)
+        cmds.append({"id": f"v{v}_{commands - 1}", "command": "stop"})
+        missions.append({"vehicle": f"v{v}", "commands": cmds})
+    return Plan.model_validate({
+        "safety_distance": 0.5,
+        "vehicles": [{"id": f"v{v}", "type": "UGV"} for v in range(vehicles)],
+        "missions": missions,
+    })
+
+
+def main() -> None:
+    vehicles = int(sys.argv[1]) if len(sys.argv) > 1 else 1000
+    commands = int(sys.argv[2]) if len(sys.argv) > 2 else 100
+    shape = sys.argv[3] if len(sys.argv) > 3 else "teams"
+    t = time.perf_counter()
+    plan = make_plan(vehicles, commands, shape)
+    pg = plan_to_grafcet(plan)
+    setup = time.perf_counter() - t
+    gc.freeze()  # the plan and GRAFCET live on; keep the collector from rescanning them
+    vocab = load_library().vocabulary
+    times: dict[str, float] = {}
+
+    t = time.perf_counter()
+    hb = build(plan)
+    times["happens-before graph + liveness"] = time.perf_counter() - t
+    t = time.perf_counter()
+    cycles = hb.cycles()
+    times["cycle search"] = time.perf_counter() - t
+    t = time.perf_counter()
+    motion = CommandFilter(category=("motion",))
+    sel = Selector(
+        scope="pair", first=motion, second=motion, relation=("different-vehicles", "same-place")
+    )
+    pairs = bindings(sel, plan, vocab)
+    times["same-place pair search"] = time.perf_counter() - t
+    decider = Decider(pg, hb)
+    mutex = [parse_ctl(f"AG !(active({b.key[0]}) & active({b.key[1]}))") for b in pairs]
+    t = time.perf_counter()
+    verdicts = [decider.decide("m", f, "none", "") for f in mutex]
+    times[f"mutual exclusion of {len(pairs)} pairs"] = time.perf_counter() - t
+    conds = [v.name for v in pg.grafcet.internals]
+    ef = [parse_ctl(f"EF {c}") for c in conds]
+    conj = environment(None).filters["conj"]
+    ended = conj(f"ended({m.vehicle})" for m in plan.missions)
+    ag_ef, af = parse_ctl(f"AG EF {ended}"), parse_ctl(f"AF {ended}")
+    t = time.perf_counter()
+    reach = [decider.decide("c", f, "none", "") for f in ef]
+    ends = [decider.decide("e", ag_ef, "none", ""), decider.decide("f", af, "commands-finish", "")]
+    times[f"EF of {len(conds)} conditions, AG EF / AF all-ended"] = time.perf_counter() - t
+    t = time.perf_counter()
+    ix = Index.of(pg, vocab)
+    checks = [
+        StructuralCheck(name="first-command", category="begin"),
+        StructuralCheck(name="last-command", category="end"),
+    ]
+    structural = [
+        check_structure(c, pg, vocab, vehicle=m.vehicle, index=ix)[0]
+        for m in plan.missions
+        for c in checks
+    ]
+    times[f"structural checks of {vehicles} missions"] = time.perf_counter() - t
+
+    total = sum(times.values())
+    print(
+        f"plan ({shape}): {vehicles} vehicles x {commands} commands = {len(plan.commands)} commands,"
+        f" {len(conds)} condition variables (plan + GRAFCET built in {setup:.1f} s, not timed)"
+    )
+    for what, s in times.items():
+        print(f"  {what:<48} {s * 1000:8.1f} ms")
+    print(
+        f"  {'total static analysis':<48} {total * 1000:8.1f} ms  ({'under' if total < 2 else 'OVER'} 2 s)"
+    )
+    holds = sum(v is not None and v.status.value == "HOLDS" for v in verdicts + reach + ends)
+    print(
+        f"  verdicts: {holds} HOLDS of {len(verdicts) + len(reach) + len(ends)}; cycles: {len(cycles)};"
+        f" structural: {sum(structural)}/{len(structural)} hold"
+    )
+
+
+if __name__ == "__main__":
+    main()
