@@ -100,7 +100,10 @@ def crosscheck(
     from ..runtime.parser import load_rules
 
     rs = load_rules(_rules_path(rules))
-    chosen = _select(_load_ticks(ticks), limit)
+    recorded = _load_ticks(ticks)
+    if not recorded:
+        raise InputError("no ticks to cross-check", source=str(ticks))
+    chosen = _select(recorded, limit)
     disagree = 0
     for t in chosen:
         try:

@@ -48,3 +48,36 @@ def test_crosscheck_bad_ticks_file(tmp_path: Path, capsys: pytest.CaptureFixture
     path.write_text('{"time": 0, "facts": {}}\n{oops\n')
     assert main(["rules", "crosscheck", str(path)]) == 2
     assert ":2:2: malformed JSON" in capsys.readouterr().err
+
+
+def test_crosscheck_reports_a_disagreement(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from grafcet2smv.runtime import owl
+
+    real = owl.engine_conclusions
+    monkeypatch.setattr(
+        owl, "engine_conclusions", lambda rs, kb: real(rs, kb) | {("Fault", "ugv", "invented")}
+    )
+    tick = next(t for t in run(guards=False, record=True).ticks if not t["conclusions"])
+    path = tmp_path / "ticks.jsonl"
+    path.write_text(json.dumps(tick) + "\n")
+    assert main(["rules", "crosscheck", str(path)]) == 1
+    out = capsys.readouterr().out
+    assert "DISAGREE" in out and "engine only: [('Fault', 'ugv', 'invented')]" in out
+    assert out.strip().endswith("0/1 ticks agree with Pellet")
+
+
+def test_crosscheck_needs_ticks(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    path = tmp_path / "ticks.jsonl"
+    path.write_text("\n")
+    assert main(["rules", "crosscheck", str(path)]) == 2
+    assert "no ticks to cross-check" in capsys.readouterr().err
+
+
+def test_tick_selection_keeps_the_busy_ticks() -> None:
+    from grafcet2smv.cli.cmd_rules import _select
+
+    ticks = [{"time": float(i), "conclusions": [["R1"]] if i in (3, 7) else []} for i in range(10)]
+    chosen = [t["time"] for t in _select(ticks, 4)]
+    assert len(chosen) == 4 and {3.0, 7.0} <= set(chosen) and chosen == sorted(chosen)
