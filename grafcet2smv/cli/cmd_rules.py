@@ -100,10 +100,10 @@ def crosscheck(
     from ..runtime.parser import load_rules
 
     rs = load_rules(_rules_path(rules))
-    recorded = _load_ticks(ticks)
-    if not recorded:
+    all_ticks = _load_ticks(ticks)
+    if not all_ticks:
         raise InputError("no ticks to cross-check", source=str(ticks))
-    chosen = _select(recorded, limit)
+    chosen = _select(all_ticks, limit)
     disagree = 0
     for t in chosen:
         try:
