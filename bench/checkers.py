@@ -62,11 +62,14 @@ def plan_of(data: dict[str, object]) -> PlanGrafcet:
     return plan_to_grafcet(parse_plan_json(json.dumps(data)).plan)
 
 
-def run(backend: str, pg: PlanGrafcet, timeout: float) -> tuple[float, str, int | None]:
+def run(
+    backend: str, pg: PlanGrafcet, timeout: float, options: dict[str, object] | None = None
+) -> tuple[float, str, int | None]:
     """Return (seconds end to end, verdict summary, reachable states) of one backend on one plan."""
     t0 = time.monotonic()
     qs = queries_of(pg)
-    rs = get_checker(backend).check(Target.of_plan(pg), qs, timeout=timeout)
+    checker = get_checker(backend, **(options or {}))
+    rs = checker.check(Target.of_plan(pg), qs, timeout=timeout)
     dt = time.monotonic() - t0
     kinds: dict[str, int] = {}
     for r in rs:
@@ -102,6 +105,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument(
         "--handover", action="store_true", help="also time examples/package_handover.json"
     )
+    ap.add_argument("--strategy", default=None, help="embedded: linear or squaring")
     ap.add_argument(
         "--largest", type=float, default=None, help="grow N (M=20) until this many seconds"
     )
@@ -121,7 +125,8 @@ def main(argv: list[str] | None = None) -> int:
         rows.append((size, plan_of(generate(n, m))))
     for label, pg in rows:
         for b in backends:
-            dt, summary, states = run(b, pg, args.timeout)
+            opts = {"strategy": args.strategy} if args.strategy and b == "embedded" else {}
+            dt, summary, states = run(b, pg, args.timeout, opts)
             print(row(label, len(queries_of(pg)), b, dt, states, summary))
             sys.stdout.flush()
     if args.largest is not None:
