@@ -14,7 +14,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
-from jinja2 import FileSystemLoader, StrictUndefined, TemplateError
+from jinja2 import FileSystemLoader, StrictUndefined, Template, TemplateError
 from jinja2.sandbox import SandboxedEnvironment
 
 from ..ctl import syntax as s
@@ -103,11 +103,24 @@ def instance_id(pattern_id: str, key: tuple[str, ...]) -> str:
 
 
 def render(
-    env: SandboxedEnvironment, lp: LoadedPattern, field: str, template: str, ctx: dict[str, object]
+    env: SandboxedEnvironment,
+    lp: LoadedPattern,
+    field: str,
+    template: str,
+    ctx: dict[str, object],
+    compiled: dict[str, Template] | None = None,
 ) -> str:
-    """Return a template of a pattern rendered, or raise an InputError at its line in the pattern file."""
+    """Return a template of a pattern rendered, or raise an InputError at its line in the pattern file.
+
+    ``compiled`` caches the compiled templates across the instances of a pattern.
+    """
     try:
-        return " ".join(env.from_string(template).render(**ctx).split())
+        tpl = compiled.get(template) if compiled is not None else None
+        if tpl is None:
+            tpl = env.from_string(template)
+            if compiled is not None:
+                compiled[template] = tpl
+        return " ".join(tpl.render(**ctx).split())
     except TemplateError as exc:
         line = lp.line_of([field])
         raise InputError(
@@ -122,14 +135,15 @@ def instantiate_pattern(
     env = env or environment(library.folder)
     p = lp.pattern
     out = []
+    compiled: dict[str, Template] = {}
     for b in bindings(p.select, pg.plan, library.vocabulary):
         ctx = {**b.context, "plan_name": pg.plan.name or ""}
-        title = render(env, lp, "title", p.title, ctx)
+        title = render(env, lp, "title", p.title, ctx, compiled)
         iid = instance_id(p.id, b.key)
         if p.formula is None:
             out.append(Instance(iid, lp, title, b))
             continue
-        text = render(env, lp, "formula", p.formula, ctx)
+        text = render(env, lp, "formula", p.formula, ctx, compiled)
         try:
             parsed = parse_ctl(text)
             resolved = resolve(parsed, pg.grafcet, pg.trace)

@@ -68,9 +68,8 @@ def bindings(sel: Selector, plan: Plan, vocab: Vocabulary) -> list[Binding]:
 
     if sel.scope == "plan":
         vehicles = tuple(m.vehicle for m in plan.missions)
-        awaited = sorted(
-            {d for c in plan.commands.values() for d in c.conditions}, key=list(plan.commands).index
-        )
+        order = {cid: n for n, cid in enumerate(plan.commands)}
+        awaited = sorted({d for c in plan.commands.values() for d in c.conditions}, key=order.__getitem__)
         ctx: dict[str, object] = {
             "vehicles": list(vehicles),
             "commands": list(plan.commands),

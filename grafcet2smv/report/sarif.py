@@ -8,6 +8,7 @@ that nothing unchecked looks like a pass.
 from __future__ import annotations
 
 import json
+import re
 from collections.abc import Sequence
 
 from .. import __version__
@@ -18,11 +19,16 @@ SCHEMA = "https://json.schemastore.org/sarif-2.1.0.json"
 LEVEL = {"error": "error", "warning": "warning", "note": "note"}
 
 
+def generic(title: str) -> str:
+    """Return a title template with its placeholders as ``<name>``: a rule's text, not an instance's."""
+    return re.sub(r"\{\{\s*([A-Za-z_]+)[^}]*\}\}", r"<\1>", title)
+
+
 def _rule(r: Rule) -> dict[str, object]:
     return {
         "id": r.id,
         "name": "".join(w.capitalize() for w in r.id.replace(".", "-").split("-")),
-        "shortDescription": {"text": r.title},
+        "shortDescription": {"text": generic(r.title)},
         "fullDescription": {"text": r.description or r.title},
         "help": {"text": r.rationale},
         "defaultConfiguration": {"level": LEVEL[r.severity]},
@@ -98,7 +104,6 @@ def render_sarif(reports: Sequence[PlanReport]) -> str:
                     "driver": {
                         "name": "grafcet2smv",
                         "version": __version__,
-                        "informationUri": "https://github.com/grafcet2smv/grafcet2smv",
                         "rules": [_rule(rules[rid]) for rid in order],
                     }
                 },

@@ -21,7 +21,8 @@ def render_text(reports: Sequence[PlanReport]) -> str:
             out.append(f"  warning: {w}")
         width = max((len(o.status.value) for o in r.outcomes), default=5)
         for o in r.outcomes:
-            about = f" [{', '.join(o.commands)}]" if 0 < len(o.commands) <= 3 else ""
+            shown = [c for c in o.commands if c not in o.title] if o.kind != "structural" else []
+            about = f" [{', '.join(shown)}]" if 0 < len(shown) <= 3 else ""
             out.append(
                 f"  {o.status.value:<{width}}  {o.title}{about}  ({o.engine}, {_time(o.result.time_s)})"
             )

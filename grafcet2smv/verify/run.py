@@ -56,7 +56,7 @@ def _select(
     return [i for i in instances if i.pattern.pattern.id in by_pattern or i.id in rest]
 
 
-def _rule(lp: LoadedPattern) -> Rule:
+def _rule(lp: LoadedPattern, folder: Path) -> Rule:
     p = lp.pattern
     return Rule(
         p.id,
@@ -65,7 +65,7 @@ def _rule(lp: LoadedPattern) -> Rule:
         " ".join(p.rationale.split()),
         p.severity,
         p.kind,
-        str(lp.path),
+        lp.path.relative_to(folder).as_posix() if lp.path.is_relative_to(folder) else lp.path.name,
     )
 
 
@@ -360,7 +360,7 @@ def verify_plan(
             )
         )
     used = {i.pattern.pattern.id for i in instances}
-    rules = tuple(_rule(lp_) for lp_ in lib.patterns if lp_.pattern.id in used)
+    rules = tuple(_rule(lp_, lib.folder) for lp_ in lib.patterns if lp_.pattern.id in used)
     lines = {
         cid: line
         for cid in pg.plan.commands
