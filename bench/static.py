@@ -50,8 +50,11 @@ def make_plan(vehicles: int, commands: int, shape: str = "teams", seed: int = 1)
             x, y = float(v * 1000 + k), 0.0
             if k == commands // 2 and v % 10:
                 x = float((v - 1) * 1000 + k)  # meets the previous vehicle there
-            cmd: dict[str, object] = {"id": f"v{v}_{k}", "command": "driveTo",
-                                      "params": {"pos_x": x, "pos_y": y, "vel": 1.0}}
+            cmd: dict[str, object] = {
+                "id": f"v{v}_{k}",
+                "command": "driveTo",
+                "params": {"pos_x": x, "pos_y": y, "vel": 1.0},
+            }
             conds = []
             chained = v % 10 != 0 if shape == "teams" else v > 0
             if chained and rng.random() < 0.3:
@@ -65,11 +68,13 @@ def make_plan(vehicles: int, commands: int, shape: str = "teams", seed: int = 1)
             cmds.append(cmd)
         cmds.append({"id": f"v{v}_{commands - 1}", "command": "stop"})
         missions.append({"vehicle": f"v{v}", "commands": cmds})
-    return Plan.model_validate({
-        "safety_distance": 0.5,
-        "vehicles": [{"id": f"v{v}", "type": "UGV"} for v in range(vehicles)],
-        "missions": missions,
-    })
+    return Plan.model_validate(
+        {
+            "safety_distance": 0.5,
+            "vehicles": [{"id": f"v{v}", "type": "UGV"} for v in range(vehicles)],
+            "missions": missions,
+        }
+    )
 
 
 def main() -> None:
@@ -126,17 +131,20 @@ def main() -> None:
 
     total = sum(times.values())
     print(
-        f"plan ({shape}): {vehicles} vehicles x {commands} commands = {len(plan.commands)} commands,"
+        f"plan ({shape}): {vehicles} vehicles x {commands} commands"
+        f" = {len(plan.commands)} commands,"
         f" {len(conds)} condition variables (plan + GRAFCET built in {setup:.1f} s, not timed)"
     )
     for what, s in times.items():
         print(f"  {what:<48} {s * 1000:8.1f} ms")
     print(
-        f"  {'total static analysis':<48} {total * 1000:8.1f} ms  ({'under' if total < 2 else 'OVER'} 2 s)"
+        f"  {'total static analysis':<48} {total * 1000:8.1f} ms"
+        f"  ({'under' if total < 2 else 'OVER'} 2 s)"
     )
     holds = sum(v is not None and v.status.value == "HOLDS" for v in verdicts + reach + ends)
     print(
-        f"  verdicts: {holds} HOLDS of {len(verdicts) + len(reach) + len(ends)}; cycles: {len(cycles)};"
+        f"  verdicts: {holds} HOLDS of {len(verdicts) + len(reach) + len(ends)};"
+        f" cycles: {len(cycles)};"
         f" structural: {sum(structural)}/{len(structural)} hold"
     )
 

@@ -29,7 +29,7 @@ def show(
     pattern_id: str = typer.Argument(..., metavar="ID", help="A pattern id."),
     library: Path = typer.Option(None, "--library", help=LIBRARY_HELP),
 ) -> None:
-    """Show one pattern: its file, selector, formula or check, assumption, rationale and examples."""
+    """Show one pattern: file, selector, formula or check, assumption, rationale, examples."""
     import difflib
 
     from ..errors import InputError
@@ -70,7 +70,7 @@ def show(
 
 @app.command("lint")
 def lint(folder: Path = typer.Argument(None, metavar="[DIR]", help=LIBRARY_HELP)) -> None:
-    """Check every pattern file: schema, categories, template renders, formula parses, examples load."""
+    """Check every pattern file: schema, categories, templates, formulas, examples."""
     from ..errors import EXIT_BAD_INPUT
     from ..library.lint import lint_library
 
@@ -91,7 +91,7 @@ def test(
     engine: str = typer.Option("auto", "--engine", help="auto, static, mc or both."),
     cross_check: bool = typer.Option(False, "--cross-check", help="Run both engines and compare."),
 ) -> None:
-    """Run each pattern's example plans and compare with their expected verdicts (exit 1 on a mismatch)."""
+    """Run each pattern's example plans against their expected verdicts (exit 1 on a mismatch)."""
     from ..library.load import load_library
     from ..verify import VerifyOptions
     from ..verify.selftest import run_examples

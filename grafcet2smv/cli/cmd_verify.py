@@ -15,7 +15,7 @@ FORMAT_NAMES = ("text", "json", "sarif", "junit")
 
 
 def _progress() -> tuple[AbstractContextManager[Any], Any]:
-    """Return a rich progress bar on stderr when it is a terminal (else nothing) and its callback."""
+    """Return a progress bar on stderr when it is a terminal (else nothing) and its callback."""
     if not sys.stderr.isatty():
         return nullcontext(), None
     from rich.console import Console
@@ -73,7 +73,7 @@ def verify(
     jobs: int = typer.Option(1, "--jobs", "-j", min=1, help="Model-checking processes per plan."),
     timeout: float = typer.Option(None, "--timeout", help="Seconds per model-checking call."),
 ) -> None:
-    """Verify plans against the property library; exit 0 all hold, 1 violated, 2 bad input, 3 inconclusive."""
+    """Verify plans against the property library (exit 0 hold, 1 violated, 2 input, 3 unknown)."""
     from ..check.base import ASSUMPTIONS
     from ..errors import InputError
     from ..report import FORMATS

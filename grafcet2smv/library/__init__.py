@@ -1,4 +1,4 @@
-"""Return the property library: patterns as data, instantiated for a plan (see docs/properties.md)."""
+"""Return the property library: patterns as data, instantiated for a plan (docs/properties.md)."""
 
 from __future__ import annotations
 

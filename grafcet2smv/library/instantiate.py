@@ -1,4 +1,6 @@
-"""Return the instances of a library's patterns for one plan: titles and CTL formulas rendered, parsed, resolved.
+"""Return the instances of a library's patterns for one plan.
+
+Titles and CTL formulas are rendered, parsed and resolved.
 
 Templates are rendered in a Jinja ``SandboxedEnvironment`` (a pattern file is
 data, not code) with ``StrictUndefined``; every id reaches the formula through
@@ -36,7 +38,7 @@ def _atom(func: str) -> object:
 
 
 def _join(op: str) -> object:
-    """Return a filter joining formulas with ``op`` as a balanced tree (parsers recurse on depth)."""
+    """Return a filter joining formulas with ``op``, as a balanced tree (parsers recurse)."""
 
     def tree(parts: list[str]) -> str:
         if len(parts) == 1:
@@ -110,7 +112,7 @@ def render(
     ctx: dict[str, object],
     compiled: dict[str, Template] | None = None,
 ) -> str:
-    """Return a template of a pattern rendered, or raise an InputError at its line in the pattern file.
+    """Return a pattern's template rendered, or raise an InputError at its line in the file.
 
     ``compiled`` caches the compiled templates across the instances of a pattern.
     """
@@ -160,7 +162,7 @@ def instantiate_pattern(
 def instantiate(
     library: Library, pg: PlanGrafcet, selected: Iterable[LoadedPattern] | None = None
 ) -> list[Instance]:
-    """Return the instances of the selected patterns (default: the library's default set) for a plan."""
+    """Return the instances of the selected patterns (default: the default set) for a plan."""
     env = environment(library.folder)
     chosen = (
         list(selected)

@@ -1,4 +1,6 @@
-"""Return the problems of a property library: schema, vocabulary, templates, formulas, examples — each at file:line.
+"""Return the problems of a property library, each at file:line.
+
+Schema, vocabulary, templates, formulas and examples are checked.
 
 Each template is rendered for a synthetic binding whose ids need quoting
 (``x; y``), so a template that pastes an id without the ``q`` filter (or an
@@ -135,7 +137,8 @@ def lint_pattern(lp: LoadedPattern, library: Library) -> list[LintIssue]:
                             LintIssue(
                                 src,
                                 lp.line_of(["examples", i, "expect", k]),
-                                f"example {p.examples[i].name!r}: no instance {k!r} (instances: {', '.join(sorted(ids))})",
+                                f"example {p.examples[i].name!r}: no instance {k!r}"
+                                f" (instances: {', '.join(sorted(ids))})",
                             )
                         )
         except InputError as exc:

@@ -1,4 +1,4 @@
-"""Return the property library of a folder: its vocabulary and patterns, validated, with file:line errors."""
+"""Return the property library of a folder: vocabulary and patterns, validated at file:line."""
 
 from __future__ import annotations
 
@@ -25,7 +25,9 @@ class Vocabulary:
     index: dict[str, str] = field(default_factory=dict, compare=False, repr=False)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "index", {n: cat for cat, names in self.categories.items() for n in names})
+        object.__setattr__(
+            self, "index", {n: cat for cat, names in self.categories.items() for n in names}
+        )
 
     def category_of(self, command: str) -> str | None:
         """Return the category of a command name, or None if it is not in the vocabulary."""

@@ -85,7 +85,7 @@ class StructuralCheck(_Frozen):
 
 
 class Example(_Frozen):
-    """A small plan (inline, or a file next to the pattern) and the verdict the pattern must give."""
+    """A small plan (inline, or a file next to the pattern) and the verdict it must give."""
 
     name: str
     plan: dict[str, Any] | str

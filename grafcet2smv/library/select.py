@@ -1,4 +1,6 @@
-"""Return the bindings of a selector in a plan: which commands, pairs, missions or conditions a pattern is for.
+"""Return the bindings of a selector in a plan.
+
+A binding is a command, pair, mission or condition a pattern is instantiated for.
 
 "The same place" (relation ``same-place``): two motion commands of different
 vehicles whose targets are closer than the plan's ``safety_distance`` in x/y
@@ -20,7 +22,7 @@ from .model import CommandFilter, Selector
 
 @dataclass(frozen=True)
 class Binding:
-    """One instantiation point: the names a template sees, and the commands and vehicles it concerns."""
+    """One instantiation point: the names a template sees, the commands and vehicles it is about."""
 
     key: tuple[str, ...]  # what distinguishes this instance, e.g. (a, b)
     commands: tuple[str, ...]
@@ -69,7 +71,9 @@ def bindings(sel: Selector, plan: Plan, vocab: Vocabulary) -> list[Binding]:
     if sel.scope == "plan":
         vehicles = tuple(m.vehicle for m in plan.missions)
         order = {cid: n for n, cid in enumerate(plan.commands)}
-        awaited = sorted({d for c in plan.commands.values() for d in c.conditions}, key=order.__getitem__)
+        awaited = sorted(
+            {d for c in plan.commands.values() for d in c.conditions}, key=order.__getitem__
+        )
         ctx: dict[str, object] = {
             "vehicles": list(vehicles),
             "commands": list(plan.commands),
@@ -130,7 +134,7 @@ def bindings(sel: Selector, plan: Plan, vocab: Vocabulary) -> list[Binding]:
 def _candidates(
     sel: Selector, plan: Plan, firsts: list[Command], seconds: list[Command]
 ) -> Iterator[tuple[Command, list[Command]]]:
-    """Return, for each first command, the second commands that may be related to it (a superset)."""
+    """Return, for each first command, the second commands it may be related to (a superset)."""
     rel = set(sel.relation)
     if rel & {"same-mission", "second-after-first"}:
         by_mission: dict[int, list[Command]] = {}
@@ -155,7 +159,7 @@ def _candidates(
 def _close_pairs(
     plan: Plan, firsts: list[Command], seconds: list[Command]
 ) -> Iterator[tuple[Command, list[Command]]]:
-    """Return the pairs of motion targets of different missions at the same place, by a sweep along x."""
+    """Return motion commands of different missions at the same place, by a sweep along x."""
     sd = plan.safety_distance
     mission_of = plan.mission_of
     first_ids = {c.id for c in firsts}

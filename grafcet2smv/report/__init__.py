@@ -1,4 +1,6 @@
-"""Return verify reports as text, JSON, SARIF 2.1.0 or JUnit XML: pure functions of a list of PlanReports."""
+"""Return verify reports as text, JSON, SARIF 2.1.0 or JUnit XML.
+
+Each writer is a pure function of a list of PlanReports."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Return the JSON report (``grafcet2smv/verify@1``): every verdict with its trace, as plain data."""
+"""Return the JSON report (``grafcet2smv/verify@1``): every verdict and trace, as data."""
 
 from __future__ import annotations
 

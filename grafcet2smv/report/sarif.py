@@ -20,7 +20,7 @@ LEVEL = {"error": "error", "warning": "warning", "note": "note"}
 
 
 def generic(title: str) -> str:
-    """Return a title template with its placeholders as ``<name>``: a rule's text, not an instance's."""
+    """Return a title template with placeholders as ``<name>`` (a rule's text)."""
     return re.sub(r"\{\{\s*([A-Za-z_]+)[^}]*\}\}", r"<\1>", title)
 
 

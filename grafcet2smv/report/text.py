@@ -1,4 +1,4 @@
-"""Return the text report: one line per property (verdict, title, commands, time), then each violation's trace."""
+"""Return the text report: a line per property, then each violation's trace."""
 
 from __future__ import annotations
 
@@ -24,7 +24,8 @@ def render_text(reports: Sequence[PlanReport]) -> str:
             shown = [c for c in o.commands if c not in o.title] if o.kind != "structural" else []
             about = f" [{', '.join(shown)}]" if 0 < len(shown) <= 3 else ""
             out.append(
-                f"  {o.status.value:<{width}}  {o.title}{about}  ({o.engine}, {_time(o.result.time_s)})"
+                f"  {o.status.value:<{width}}  {o.title}{about}"
+                f"  ({o.engine}, {_time(o.result.time_s)})"
             )
         for f in r.findings:
             out.append(f"  {f.kind}: {f.message}")

@@ -1,1 +1,1 @@
-"""Return static analyses of plan GRAFCETs: structural graph search and happens-before (see docs/verify.md)."""
+"""Return static analyses of plan GRAFCETs: structural search, happens-before (docs/verify.md)."""

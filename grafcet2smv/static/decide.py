@@ -98,8 +98,10 @@ class Decider:
             return None
         return trace_to(self.hb, self.pg, target, kind=kind, then=then, loop=loop)
 
-    def decide(self, iid: str, f: s.Formula, assumption: str, text: str | None = None) -> Result | None:
-        """Return the verdict of ``f`` (as written), or None if this analysis does not decide it exactly."""
+    def decide(
+        self, iid: str, f: s.Formula, assumption: str, text: str | None = None
+    ) -> Result | None:
+        """Return the verdict of ``f`` (as written), or None if not decided exactly here."""
         t0 = time.perf_counter()
         out = self._decide(f, assumption)
         if out is None:
@@ -146,7 +148,10 @@ class Decider:
                         hb.closure([hb.start(a), hb.start(b)]),
                         "counterexample" if universal else "witness",
                     )
-                    msg = f"{a} and {b} can be active at once: neither must finish before the other starts"
+                    msg = (
+                        f"{a} and {b} can be active at once:"
+                        " neither must finish before the other starts"
+                    )
                 else:
                     tr = None
                     msg = self._apart(a, b)
@@ -216,7 +221,8 @@ class Decider:
         where = f"after {after[0]} has started, " if after else ""
         return (
             Status.VIOLATED,
-            f"{where}commands need not finish (assumption 'none'): {hb.describe(missing[0])} may never happen",
+            f"{where}commands need not finish (assumption 'none'):"
+            f" {hb.describe(missing[0])} may never happen",
             tr,
         )
 

@@ -1,4 +1,4 @@
-"""Return the happens-before analysis of a mission plan: its precedence graph, deadlocks and overlaps.
+"""Return the happens-before analysis of a plan: precedence graph, deadlocks, overlaps.
 
 Points of a plan's run: ``P(m, k)`` = "mission m has entered its k-th command"
 (k = 1..n), ``P(m, n+1)`` = "mission m has ended". Command c at (m, k) starts
@@ -30,7 +30,10 @@ from ..plan.model import Plan
 
 @dataclass(frozen=True)
 class Wait:
-    """One condition edge of a cycle: ``waiter`` waits for ``awaited``; ``after`` is where the cycle enters the awaited mission."""
+    """A condition edge of a cycle: ``waiter`` waits for ``awaited``.
+
+    ``after`` is where the cycle enters the awaited command's mission.
+    """
 
     waiter: str
     awaited: str
@@ -54,7 +57,7 @@ class HappensBefore:
     rank: tuple[int, ...]  # index in ``order``; -1 for dead points
 
     def cpred(self, x: int) -> tuple[int, ...]:
-        """Return the points x waits for through conditions (E(d) for each condition d of x's command)."""
+        """Return the points x waits for through conditions (E(d) for each condition d)."""
         return self.cpreds.get(x, ())
 
     def csucc(self, x: int) -> tuple[int, ...]:
@@ -162,7 +165,7 @@ class HappensBefore:
         return False
 
     def may_overlap(self, a: str, b: str) -> bool:
-        """Return True if commands a and b are active together in some reachable stable situation."""
+        """Return True if a and b are active together in some reachable stable situation."""
         if a == b or self.where[a][0] == self.where[b][0]:
             return False
         sa, sb = self.start(a), self.start(b)
@@ -171,7 +174,7 @@ class HappensBefore:
         return not self.precedes(self.end(a), sb) and not self.precedes(self.end(b), sa)
 
     def closure(self, targets: Iterable[int]) -> dict[int, int]:
-        """Return the least reachable state (positions per mission) in which every target point has happened."""
+        """Return the least reachable state (positions per mission) holding every target point."""
         reach = self.ancestors(targets)
         done: set[int] = set()
         for m, k in reach.items():
@@ -186,7 +189,7 @@ class HappensBefore:
         return [x for x in range(self.size) if not self.live[x]]
 
     def cycles(self) -> list[list[Wait]]:
-        """Return one cycle per strongly connected component of the dead points, as condition edges."""
+        """Return one cycle per strongly connected component of the dead points."""
         import networkx as nx
 
         dead = self.dead_nodes()
@@ -226,7 +229,7 @@ class HappensBefore:
 
 
 def build(plan: Plan) -> HappensBefore:
-    """Return the happens-before graph of a plan, its live points and their topological order (Kahn)."""
+    """Return the happens-before graph of a plan, its live points and their order (Kahn)."""
     commands = tuple(tuple(c.id for c in m.commands) for m in plan.missions)
     vehicles = tuple(m.vehicle for m in plan.missions)
     offset = []

@@ -75,7 +75,11 @@ def _ends(ix: Index, check: StructuralCheck, init: str) -> Verdict:
     bad = [s for s in found if ix.category(s) != check.category]
     if bad or not found:
         what = ix.name(bad[0]) if bad else "missing"
-        return False, f"the {which} command is {what}, not a {check.category} command", tuple(ix.cmd_of[s] for s in bad)
+        return (
+            False,
+            f"the {which} command is {what}, not a {check.category} command",
+            tuple(ix.cmd_of[s] for s in bad),
+        )
     verb = "begins" if which == "first" else "ends"
     return True, f"{verb} with {ix.name(found[0])}", tuple(ix.cmd_of[s] for s in found)
 

@@ -1,4 +1,6 @@
-"""Return witness and counterexample traces built from the happens-before analysis, without a model checker.
+"""Return witness and counterexample traces from the happens-before analysis.
+
+No model checker is involved.
 
 A state (positions per mission) that is a closure of live points is reached by
 one event per point: the first event has every input false (initial steps
@@ -33,7 +35,7 @@ def _state(
 
 
 def _forced(hb: HappensBefore, pos: list[int], candidates: range | tuple[int, ...]) -> None:
-    """Start the missions among ``candidates`` whose first command's conditions have all finished."""
+    """Start the missions among ``candidates`` whose first conditions have all finished."""
     for m in candidates:
         if pos[m] == 0 and all(
             pos[hb.mission_of_node[p]] >= hb.k_of(p) for p in hb.cpred(hb.offset[m])
@@ -50,7 +52,7 @@ def trace_to(
     then: dict[int, int] | None = None,
     loop: str | None = None,
 ) -> Trace:
-    """Return a trace reaching the state ``target`` (then ``then``), optionally closed by a self-loop.
+    """Return a trace to the state ``target`` (then ``then``), optionally closed by a self-loop.
 
     ``loop``: ``"all-true"`` (every command reports finished: a fair loop) or
     ``"all-false"`` (no command finishes), repeated forever on the last state.

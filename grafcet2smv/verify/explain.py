@@ -1,4 +1,4 @@
-"""Return a trace in plan words: per event, the commands that reported finished and where each vehicle is."""
+"""Return a trace in plan words: per event, the commands finished and where vehicles are."""
 
 from __future__ import annotations
 
@@ -30,7 +30,7 @@ def _where(pg: PlanGrafcet, state: TraceState) -> dict[str, str]:
 
 
 def explain_trace(pg: PlanGrafcet, trace: Trace) -> list[str]:
-    """Return the lines of a trace in plan words (only the vehicles that moved, after the first state)."""
+    """Return the lines of a trace in plan words (after the first state, only what moved)."""
     lines = []
     previous: dict[str, str] = {}
     finished_of = {v: k for k, v in pg.trace.command_input.items()}

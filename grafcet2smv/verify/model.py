@@ -1,4 +1,4 @@
-"""Return what ``verify`` produces for one plan: a PlanReport of plain values, for the report writers."""
+"""Return what ``verify`` produces for one plan: a PlanReport of plain values."""
 
 from __future__ import annotations
 
@@ -61,7 +61,7 @@ class Outcome:
 
 @dataclass(frozen=True)
 class Finding:
-    """A fact the static analysis found about the plan (a deadlock cycle, a command that never starts)."""
+    """A fact the static analysis found (a deadlock cycle, commands that never start)."""
 
     kind: str
     message: str

@@ -1,4 +1,6 @@
-"""Return the PlanReport of one plan: the library instantiated for it, each property decided by the right engine.
+"""Return the PlanReport of one plan: the library instantiated and decided.
+
+Each property goes to the engine that decides it.
 
 Engines: ``structural`` patterns by graph search; ``static`` patterns by the
 happens-before analysis; ``ctl`` patterns by the happens-before analysis where
@@ -80,7 +82,8 @@ def _unknown_commands(lp: LoadedPlan, library: Library) -> list[str]:
             close = difflib.get_close_matches(cmd.command, known, n=1)
             hint = f" (did you mean {close[0]!r}?)" if close else ""
             out.append(
-                f"{where}: missions[{path[1]}].commands[{path[3]}]: unknown command {cmd.command!r}{hint};"
+                f"{where}: missions[{path[1]}].commands[{path[3]}]:"
+                f" unknown command {cmd.command!r}{hint};"
                 " it is allowed, but no pattern knows its category"
             )
     return out
@@ -142,7 +145,7 @@ def _deadlock(iid: str, hb: HappensBefore, pg: PlanGrafcet) -> tuple[Result, lis
 def _mc(
     backend: str, target: Target, queries: list[Query], assumption: str, timeout: float | None
 ) -> list[Result]:
-    """Return the model checker's results; a failing backend gives TOOL_ERROR results, never HOLDS."""
+    """Return the model checker's results; a failing backend gives TOOL_ERROR, never HOLDS."""
     try:
         checker = get_checker(backend)
         results = checker.check(target, queries, assumption=assumption, timeout=timeout)
@@ -195,7 +198,7 @@ def _mc_parallel(
 
 
 def _merge(static: Result, mc: Result) -> Result:
-    """Return the cross-checked verdict: the model checker's, or TOOL_ERROR when the engines disagree."""
+    """Return the cross-checked verdict: the model checker's, or TOOL_ERROR on disagreement."""
     if mc.status.conclusive and mc.status != static.status:
         return Result(
             mc.property,
@@ -205,7 +208,10 @@ def _merge(static: Result, mc: Result) -> Result:
             mc.assumption,
             static.time_s + mc.time_s,
             trace=mc.trace or static.trace,
-            message=f"engines disagree: static analysis says {static.status.value}, {mc.backend} says {mc.status.value}",
+            message=(
+                f"engines disagree: static analysis says {static.status.value},"
+                f" {mc.backend} says {mc.status.value}"
+            ),
         )
     if not mc.status.conclusive:
         return mc
@@ -294,7 +300,9 @@ def verify_plan(
             continue
         assert inst.parsed is not None and inst.formula is not None
         assumption = opts.assume or inst.assume
-        static = decider.decide(inst.id, inst.parsed, assumption, inst.text) if engine != "mc" else None
+        static = (
+            decider.decide(inst.id, inst.parsed, assumption, inst.text) if engine != "mc" else None
+        )
         if engine == "static":
             results[inst.id] = static or Result(
                 inst.id,
@@ -302,7 +310,7 @@ def verify_plan(
                 Status.UNSUPPORTED,
                 "static",
                 assumption,
-                message="the static analysis does not decide this formula exactly; use --engine mc or auto",
+                message="the static analysis does not decide this formula exactly; use --engine mc",
             )
             engines[inst.id] = "static"
         elif engine == "auto" and static is not None:

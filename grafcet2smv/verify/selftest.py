@@ -1,4 +1,4 @@
-"""Return the outcome of running each pattern's own examples: the verdicts its example plans must give."""
+"""Return the outcome of running each pattern's own examples against their verdicts."""
 
 from __future__ import annotations
 

@@ -13,7 +13,7 @@ def test_pattern_examples_pass_with_cross_check() -> None:
     assert len(outcomes) >= 20
     failed = [o for o in outcomes if not o.passed]
     assert failed == []
-    # each default pattern has an example that is violated, except no-error (plan GRAFCETs have no errors)
+    # every default pattern but no-error (plan GRAFCETs have no errors) has a violated example
     violated = {o.pattern for o in outcomes if "VIOLATED" in o.detail}
     assert {lp.pattern.id for lp in lib.patterns if lp.pattern.default} - violated == {"no-error"}
 

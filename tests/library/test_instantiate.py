@@ -65,7 +65,8 @@ def test_sandbox_refuses_attribute_escapes(tmp_path: Path) -> None:
 
 def test_formula_naming_unknown_command_is_located(tmp_path: Path) -> None:
     (tmp_path / "p.yaml").write_text(
-        'id: typo\ntitle: t\nkind: ctl\nselect: {scope: plan}\nrationale: r\nformula: "EF done(ugv_dorp)"\n',
+        "id: typo\ntitle: t\nkind: ctl\nselect: {scope: plan}\nrationale: r\n"
+        'formula: "EF done(ugv_dorp)"\n',
         encoding="utf-8",
     )
     lib = load_library(tmp_path)

@@ -16,7 +16,8 @@ def test_shipped_library_is_clean() -> None:
 def test_problems_are_located(tmp_path: Path) -> None:
     (tmp_path / "unquoted.yaml").write_text(
         "id: unquoted\ntitle: t\nkind: ctl\nselect:\n  scope: pair\n  first: {category: [motoin]}\n"
-        '  second: {category: [motion]}\nformula: "AG !(active({{ a }}) & active({{ b }}))"\nrationale: r\n',
+        "  second: {category: [motion]}\n"
+        'formula: "AG !(active({{ a }}) & active({{ b }}))"\nrationale: r\n',
         encoding="utf-8",
     )
     (tmp_path / "broken.yaml").write_text(

@@ -116,13 +116,24 @@ def test_indexed_pair_search_equals_brute_force() -> None:
             for k in range(rng.randint(1, 5)):
                 kind = rng.choice(["driveTo", "grab", "drop"])
                 if kind == "driveTo":
-                    cmd = motion(f"m{m}k{k}", rng.choice([0.0, 0.3, 1.0, 1.2]), rng.choice([0.0, 0.4, 2.0]))
+                    cmd = motion(
+                        f"m{m}k{k}", rng.choice([0.0, 0.3, 1.0, 1.2]), rng.choice([0.0, 0.4, 2.0])
+                    )
                 else:
-                    cmd = {"id": f"m{m}k{k}", "command": kind, "params": {"object": rng.choice("ab")}}
+                    cmd = {
+                        "id": f"m{m}k{k}",
+                        "command": kind,
+                        "params": {"object": rng.choice("ab")},
+                    }
                 cmds.append(cmd)
             missions.append(cmds)
         p = plan(rng.choice([0.0, 0.5, 1.0]), *missions)
-        for cat, rel in (("motion", ("different-vehicles", "same-place")), ("pick", ("different-vehicles", "same-object"))):
+        for cat, rel in (
+            ("motion", ("different-vehicles", "same-place")),
+            ("pick", ("different-vehicles", "same-object")),
+        ):
             cmds = [c for c in p.commands.values() if VOCAB.category_of(c.command) == cat]
-            brute = [(a.id, b.id) for a, b in itertools.combinations(cmds, 2) if _related(p, a, b, rel)]
+            brute = [
+                (a.id, b.id) for a, b in itertools.combinations(cmds, 2) if _related(p, a, b, rel)
+            ]
             assert pairs(p, rel, cat) == brute, seed

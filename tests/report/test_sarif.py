@@ -1,4 +1,4 @@
-"""SARIF: valid against the official 2.1.0 schema; a rule per pattern, a result per violation at the command's line."""
+"""SARIF: valid against the official 2.1.0 schema; rules, results at the commands' lines."""
 
 from __future__ import annotations
 

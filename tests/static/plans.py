@@ -1,4 +1,4 @@
-"""Return generated mission plans for the static-vs-model-checker tests: chains, cycles, fan-in, fan-out."""
+"""Return generated plans for the static-vs-model-checker tests: chains, cycles, fan-in/out."""
 
 from __future__ import annotations
 

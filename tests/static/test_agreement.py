@@ -1,4 +1,4 @@
-"""Static verdicts agree with the embedded model checker on generated plans (chains, cycles, fan-in/out)."""
+"""Static verdicts agree with the embedded model checker on generated plans."""
 
 from __future__ import annotations
 

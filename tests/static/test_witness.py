@@ -1,4 +1,4 @@
-"""Traces built by the happens-before analysis are real runs: replayed through the reference semantics."""
+"""Traces built by the happens-before analysis replay through the reference semantics."""
 
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ from tests.static.plans import random_plan
 
 
 def replay(pg, trace: Trace) -> list[State]:
-    """Return the states the reference semantics reaches on the trace's events, checking each one."""
+    """Return the states the reference semantics reaches on a trace's events, checking each."""
     g = pg.grafcet
     state = State(initial_situation(g))
     first = trace.states[0]

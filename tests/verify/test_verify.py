@@ -1,4 +1,4 @@
-"""verify: the paper's plan holds, a mutual wait and an unguarded same place are violated; engines and exit codes."""
+"""verify: the paper's plan holds; a mutual wait and a shared place are violated; exit codes."""
 
 from __future__ import annotations
 
@@ -132,8 +132,8 @@ def test_cli_exit_codes(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> N
     assert main(["verify", str(HANDOVER)]) == 0
     out = capsys.readouterr().out
     assert (
-        "HOLDS  ugv_to_handover (ugv) and uav_to_handover (uav) are never under way to the same place at once"
-        in out
+        "HOLDS  ugv_to_handover (ugv) and uav_to_handover (uav)"
+        " are never under way to the same place at once" in out
     )
     assert main(["verify", str(DATA / "mutual_wait.json")]) == 1
     assert "circular wait" in capsys.readouterr().out
