@@ -37,10 +37,7 @@ def render_text(reports: Sequence[PlanReport]) -> str:
                 out.append(f"    formula: {o.formula}   (assumption: {o.result.assumption})")
             if o.result.message:
                 out.append(f"    {o.result.message}")
-            if o.explanation:
-                kind = o.result.trace.kind if o.result.trace else "trace"
-                out.append(f"    {kind}:")
-                out.extend(f"    {line}" for line in o.explanation)
+            out.extend(f"    {line}" for line in o.explanation)
         counts: dict[str, int] = {}
         for o in r.outcomes:
             counts[o.status.value] = counts.get(o.status.value, 0) + 1

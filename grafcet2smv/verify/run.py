@@ -27,7 +27,6 @@ from ..static.happens_before import HappensBefore, build, describe_cycle
 from ..static.structural import Index, check_structure
 from ..static.witness import everything_live, trace_to
 from ..transform.plan_to_grafcet import PlanGrafcet, plan_to_grafcet
-from .explain import explain_trace
 from .model import ENGINES, Finding, Outcome, PlanReport, Rule, VerifyOptions
 
 Progress = Callable[[int, int, str], None]
@@ -228,6 +227,16 @@ def _merge(static: Result, mc: Result) -> Result:
     )
 
 
+def _explain(pg: PlanGrafcet, res: Result) -> tuple[str, ...]:
+    """Return a trace in plan words, flagging any event the reference semantics rejects."""
+    from ..check.explain import render_text, replay_problems
+
+    assert res.trace is not None
+    lines = render_text(res.trace, pg.grafcet, pg.trace, indent="").splitlines()
+    problems = replay_problems(res.trace, pg.grafcet)
+    return tuple(lines + [f"WARNING: the trace does not replay: {p}" for p in problems])
+
+
 def load_for_verify(path: str | Path) -> tuple[LoadedPlan, PlanGrafcet]:
     """Return a plan and its GRAFCET, refusing bare GRAFCET models (the library is about plans)."""
     if str(path).endswith(".grafcet.json"):
@@ -343,11 +352,7 @@ def verify_plan(
     for inst in instances:
         p = inst.pattern.pattern
         res = results[inst.id]
-        expl = (
-            tuple(explain_trace(pg, res.trace))
-            if res.trace is not None and res.status != Status.HOLDS
-            else ()
-        )
+        expl = _explain(pg, res) if res.trace is not None and res.status != Status.HOLDS else ()
         formula = (
             inst.text if inst.text is not None else (p.check.name if p.check else p.analysis or "")
         )

@@ -67,6 +67,7 @@ def test_same_place_unguarded_has_a_trace_in_plan_words() -> None:
         last = bad.result.trace.states[-1].active
         assert {"12", "22"} <= set(last)  # ugv_to_pad and uav_to_pad steps
         assert any("ugv: ugv_to_pad" in line for line in bad.explanation)
+        assert not any("does not replay" in line for o in rep.outcomes for line in o.explanation)
 
 
 def test_listing_plan_and_odd_ids() -> None:
