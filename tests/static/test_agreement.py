@@ -92,3 +92,26 @@ def test_generated_plans_cover_cycles_and_conditions() -> None:
     assert with_cycle >= 30
     assert with_conditions >= 150
     assert N_PLANS - with_cycle >= 100
+
+
+def test_static_agrees_with_the_explicit_reference_checker() -> None:
+    explicit = get_checker("explicit")
+    compared = 0
+    for seed in range(0, N_PLANS, 6):
+        plan = random_plan(seed)
+        pg = plan_to_grafcet(plan)
+        decider = Decider(pg, build(plan))
+        texts = formulas(pg, random.Random(seed))
+        for assumption in (COMMANDS_FINISH, NO_ASSUMPTION):
+            parsed = [parse_ctl(t) for t in texts]
+            queries = [
+                Query(f"q{i}", resolve(p, pg.grafcet, pg.trace), t)
+                for i, (p, t) in enumerate(zip(parsed, texts))
+            ]
+            results = explicit.check(Target.of_plan(pg), queries, assumption=assumption)
+            for p, t, r in zip(parsed, texts, results, strict=True):
+                s = decider.decide("q", p, assumption)
+                assert s is not None and r.status.conclusive
+                assert s.status == r.status, (seed, assumption, t, s.message)
+                compared += 1
+    assert compared > 1000
