@@ -106,7 +106,7 @@ def test_static_agrees_with_the_explicit_reference_checker() -> None:
             parsed = [parse_ctl(t) for t in texts]
             queries = [
                 Query(f"q{i}", resolve(p, pg.grafcet, pg.trace), t)
-                for i, (p, t) in enumerate(zip(parsed, texts))
+                for i, (p, t) in enumerate(zip(parsed, texts, strict=True))
             ]
             results = explicit.check(Target.of_plan(pg), queries, assumption=assumption)
             for p, t, r in zip(parsed, texts, results, strict=True):
