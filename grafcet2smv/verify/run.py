@@ -14,6 +14,7 @@ from __future__ import annotations
 import difflib
 import time
 from collections.abc import Callable, Sequence
+from typing import Any
 from pathlib import Path
 
 from ..check.base import Query, Target, get_checker
@@ -88,7 +89,9 @@ def _unknown_commands(lp: LoadedPlan, library: Library) -> list[str]:
     return out
 
 
-def _deadlock(iid: str, hb: HappensBefore, pg: PlanGrafcet) -> tuple[Result, list[Finding]]:
+def _deadlock(
+    iid: str, hb: HappensBefore, pg: PlanGrafcet, assumption: str
+) -> tuple[Result, list[Finding]]:
     t0 = time.perf_counter()
     cycles = hb.cycles()
     if not cycles:
@@ -97,7 +100,7 @@ def _deadlock(iid: str, hb: HappensBefore, pg: PlanGrafcet) -> tuple[Result, lis
             "",
             Status.HOLDS,
             "static",
-            "none",
+            assumption,
             time.perf_counter() - t0,
             message="the happens-before graph has no cycle",
         ), []
@@ -134,7 +137,7 @@ def _deadlock(iid: str, hb: HappensBefore, pg: PlanGrafcet) -> tuple[Result, lis
         "",
         Status.VIOLATED,
         "static",
-        "commands-finish",
+        assumption,
         time.perf_counter() - t0,
         trace=trace,
         message=msg,
@@ -249,7 +252,7 @@ def load_for_verify(path: str | Path) -> tuple[LoadedPlan, PlanGrafcet]:
 
 
 def verify_plan(
-    plan: str | Path | tuple[LoadedPlan, PlanGrafcet],
+    plan: str | Path | tuple[LoadedPlan, PlanGrafcet] | Any,
     options: VerifyOptions | None = None,
     progress: Progress | None = None,
     library: Library | None = None,
@@ -259,7 +262,16 @@ def verify_plan(
     if opts.engine not in ENGINES:
         raise InputError(f"unknown engine {opts.engine!r}; known: {', '.join(ENGINES)}")
     t0 = time.perf_counter()
-    lp, pg = load_for_verify(plan) if isinstance(plan, str | Path) else plan
+    if isinstance(plan, str | Path):
+        lp, pg = load_for_verify(plan)
+    elif isinstance(plan, tuple):
+        lp, pg = plan
+    else:  # cli.common.Loaded: a plan loaded with its GRAFCET
+        if plan.plan is None or plan.plan_grafcet is None:
+            raise InputError(
+                "verify checks mission plans, not bare GRAFCET models", source=plan.source
+            )
+        lp, pg = plan.plan, plan.plan_grafcet
     lib = library or load_library(Path(opts.library) if opts.library else None)
     warnings = [
         (f"{lp.source}:{w.line}: " if w.line else f"{lp.source}: ") + f"{w.path}: {w.message}"
@@ -303,7 +315,7 @@ def verify_plan(
             focus[inst.id] = cmds or b.commands[:1]
             continue
         if p.kind == "static":
-            res, found = _deadlock(inst.id, hb, pg)
+            res, found = _deadlock(inst.id, hb, pg, opts.assume or inst.assume)
             results[inst.id], engines[inst.id] = res, "static"
             findings.extend(found)
             continue

@@ -200,3 +200,13 @@ def test_properties_cli(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> N
     (tmp_path / "bad.yaml").write_text("id: Bad Id\n", encoding="utf-8")
     assert main(["properties", "lint", str(tmp_path)]) == 2
     assert f"{tmp_path / 'bad.yaml'}:1:" in capsys.readouterr().out
+
+
+def test_verify_takes_a_loaded_input_and_refuses_bare_grafcets() -> None:
+    from grafcet2smv.cli.common import load_input
+    from grafcet2smv.errors import InputError
+
+    assert verify_plan(load_input(HANDOVER)).exit_code == 0
+    with pytest.raises(InputError, match="mission plans"):
+        verify_plan(load_input(ROOT / "examples" / "press_cell.grafcet.json"))
+    assert main(["verify", str(ROOT / "examples" / "press_cell.grafcet.json")]) == 2
