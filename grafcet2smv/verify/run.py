@@ -14,8 +14,8 @@ from __future__ import annotations
 import difflib
 import time
 from collections.abc import Callable, Sequence
-from typing import Any
 from pathlib import Path
+from typing import Any
 
 from ..check.base import Query, Target, get_checker
 from ..check.verdict import Result, Status
