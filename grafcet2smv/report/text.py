@@ -27,6 +27,8 @@ def render_text(reports: Sequence[PlanReport]) -> str:
                 f"  {o.status.value:<{width}}  {o.title}{about}"
                 f"  ({o.engine}, {_time(o.result.time_s)})"
             )
+            if o.kind == "ctl":
+                out.append(f"  {'':<{width}}    {o.formula}")
         for f in r.findings:
             out.append(f"  {f.kind}: {f.message}")
         bad = [o for o in r.outcomes if o.status != Status.HOLDS]
