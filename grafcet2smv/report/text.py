@@ -12,6 +12,10 @@ def _time(t: float) -> str:
     return f"{t * 1000:.0f} ms" if t < 1 else f"{t:.1f} s"
 
 
+def _short(formula: str, limit: int = 160) -> str:
+    return formula if len(formula) <= limit else formula[: limit - 1] + "…"
+
+
 def render_text(reports: Sequence[PlanReport]) -> str:
     """Return the human-readable report of one or more plans."""
     out: list[str] = []
@@ -28,7 +32,7 @@ def render_text(reports: Sequence[PlanReport]) -> str:
                 f"  ({o.engine}, {_time(o.result.time_s)})"
             )
             if o.kind == "ctl":
-                out.append(f"  {'':<{width}}    {o.formula}")
+                out.append(f"  {'':<{width}}    {_short(o.formula)}")
         for f in r.findings:
             out.append(f"  {f.kind}: {f.message}")
         bad = [o for o in r.outcomes if o.status != Status.HOLDS]
