@@ -62,3 +62,27 @@ def test_deadlock_lassos_replay_and_loop() -> None:
         assert states[-1].situation.active, "a deadlocked plan has a mission that never ends"
         checked += 1
     assert checked >= 20
+
+
+def test_every_static_trace_replays() -> None:
+    import random
+
+    from grafcet2smv.check.base import COMMANDS_FINISH, NO_ASSUMPTION
+    from grafcet2smv.check.explain import replay_problems
+    from grafcet2smv.ctl.parser import parse_ctl
+    from grafcet2smv.static.decide import Decider
+    from tests.static.test_agreement import formulas
+
+    traces = 0
+    for seed in range(0, 240, 3):
+        plan = random_plan(seed)
+        pg = plan_to_grafcet(plan)
+        decider = Decider(pg, build(plan))
+        for text in formulas(pg, random.Random(seed)):
+            for assumption in (COMMANDS_FINISH, NO_ASSUMPTION):
+                r = decider.decide("q", parse_ctl(text), assumption)
+                if r is not None and r.trace is not None:
+                    assert replay_problems(r.trace, pg.grafcet) == [], (seed, text)
+                    replay(pg, r.trace)
+                    traces += 1
+    assert traces > 300
