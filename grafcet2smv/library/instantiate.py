@@ -16,13 +16,14 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
-from jinja2 import FileSystemLoader, StrictUndefined, Template, TemplateError
+from jinja2 import ChoiceLoader, FileSystemLoader, StrictUndefined, Template, TemplateError
 from jinja2.sandbox import SandboxedEnvironment
 
 from ..ctl import syntax as s
 from ..ctl.parser import parse_ctl
 from ..ctl.resolve import resolve
 from ..errors import FormulaError, InputError
+from ..resources import asset_dir
 from ..transform.plan_to_grafcet import PlanGrafcet
 from .load import Library, LoadedPattern
 from .select import Binding, bindings
@@ -59,8 +60,16 @@ def _join(op: str) -> object:
 
 def environment(folder: Path | None) -> SandboxedEnvironment:
     """Return the sandboxed Jinja environment that renders pattern templates."""
+    folders = [folder, asset_dir("properties")]
     env = SandboxedEnvironment(
-        loader=FileSystemLoader(str(folder)) if folder else None,
+        # the library's own macros first, then the shipped ones (dwyer.jinja)
+        loader=ChoiceLoader(
+            [
+                FileSystemLoader(str(f))
+                for f in dict.fromkeys([folder, asset_dir("properties")])
+                if f
+            ]
+        ),
         undefined=StrictUndefined,
         autoescape=False,
         keep_trailing_newline=False,

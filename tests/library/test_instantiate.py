@@ -74,3 +74,26 @@ def test_formula_naming_unknown_command_is_located(tmp_path: Path) -> None:
     with pytest.raises(InputError) as e:
         instantiate(lib, pg, lib.patterns)
     assert "ugv_drop" in str(e.value) and e.value.line == 6
+
+
+def test_own_library_imports_the_shipped_dwyer_macros_and_file_examples(tmp_path: Path) -> None:
+    from grafcet2smv.verify.selftest import run_examples
+
+    (tmp_path / "plan.json").write_text((EXAMPLES / "package_handover.json").read_text(), encoding="utf-8")
+    (tmp_path / "p.yaml").write_text(
+        "id: my-response\ntitle: t\nkind: ctl\nrationale: r\n"
+        "select: {scope: pair, first: {category: [pick]}, second: {category: [place]},"
+        " relation: [second-after-first, same-object]}\n"
+        'formula: \'{% import "dwyer.jinja" as dw %}{{ dw.response_global(a | done, b | done) }}\'\n'
+        "examples:\n  - {name: handover, plan: plan.json, expect: holds}\n",
+        encoding="utf-8",
+    )
+    lib = load_library(tmp_path)
+    pg = plan_to_grafcet(load_plan(EXAMPLES / "package_handover.json").plan)
+    texts = [i.text for i in instantiate(lib, pg, lib.patterns)]
+    assert texts == [
+        "AG ((done(ugv_grab)) -> AF (done(ugv_drop)))",
+        "AG ((done(uav_grab)) -> AF (done(uav_drop)))",
+    ]
+    (outcome,) = run_examples(lib)
+    assert outcome.passed, outcome.detail
