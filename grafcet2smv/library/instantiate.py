@@ -63,13 +63,7 @@ def environment(folder: Path | None) -> SandboxedEnvironment:
     folders = [folder, asset_dir("properties")]
     env = SandboxedEnvironment(
         # the library's own macros first, then the shipped ones (dwyer.jinja)
-        loader=ChoiceLoader(
-            [
-                FileSystemLoader(str(f))
-                for f in dict.fromkeys([folder, asset_dir("properties")])
-                if f
-            ]
-        ),
+        loader=ChoiceLoader([FileSystemLoader(str(f)) for f in dict.fromkeys(folders) if f]),
         undefined=StrictUndefined,
         autoescape=False,
         keep_trailing_newline=False,

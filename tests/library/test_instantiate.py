@@ -79,12 +79,14 @@ def test_formula_naming_unknown_command_is_located(tmp_path: Path) -> None:
 def test_own_library_imports_the_shipped_dwyer_macros_and_file_examples(tmp_path: Path) -> None:
     from grafcet2smv.verify.selftest import run_examples
 
-    (tmp_path / "plan.json").write_text((EXAMPLES / "package_handover.json").read_text(), encoding="utf-8")
+    handover = (EXAMPLES / "package_handover.json").read_text()
+    (tmp_path / "plan.json").write_text(handover, encoding="utf-8")
     (tmp_path / "p.yaml").write_text(
         "id: my-response\ntitle: t\nkind: ctl\nrationale: r\n"
         "select: {scope: pair, first: {category: [pick]}, second: {category: [place]},"
         " relation: [second-after-first, same-object]}\n"
-        'formula: \'{% import "dwyer.jinja" as dw %}{{ dw.response_global(a | done, b | done) }}\'\n'
+        'formula: \'{% import "dwyer.jinja" as dw %}'
+        "{{ dw.response_global(a | done, b | done) }}'\n"
         "examples:\n  - {name: handover, plan: plan.json, expect: holds}\n",
         encoding="utf-8",
     )
