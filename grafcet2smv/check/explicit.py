@@ -1,18 +1,18 @@
 """Return the explicit reference checker: breadth-first search over stable situations, labelling.
 
 The Kripke structure is built with the reference semantics
-(``grafcet.semantics.successor``), one event per input vector. Only the inputs
-that can matter in a state are enumerated — those read by transitions and
-stored actions downstream of its active steps, the inputs whose edges are
-read, and those of the justice constraints — the others cannot change the
-outcome. CTL is checked by the labelling algorithms of Clarke, Emerson and
-Sistla (TOPLAS 1986); fair EG by decomposition of the p-subgraph into
-strongly connected components (networkx), an SCC being fair when each justice
-constraint holds on one of its internal edges (edge-based justice, spec §5).
+(``grafcet.semantics.successor``), one event per input vector. The input
+vectors are not enumerated blindly: an event is evaluated with a partial input
+vector and split on an input only when the semantics reads it, so each state
+gets one event per distinct way its transient evolution can go (exactly the
+2^n vectors, grouped by what they lead to). CTL is checked by the labelling
+algorithms of Clarke, Emerson and Sistla (TOPLAS 1986); fair EG by
+decomposition of the p-subgraph into strongly connected components
+(networkx), an SCC being fair when each justice constraint holds on one of its
+internal edges (edge-based justice, spec §5).
 
-Limits (refused with UNSUPPORTED, never guessed): at most ``max_inputs``
-relevant inputs in a state (2^n events each), ``max_states`` states and
-``max_events`` events in all.
+Limits (refused with UNSUPPORTED, never guessed): ``max_branches`` distinct
+events from one state, ``max_states`` states and ``max_events`` events in all.
 """
 
 from __future__ import annotations
@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 import networkx as nx
 
 from ..ctl import syntax as s
-from ..grafcet.expr import edge_inputs, evaluate, variables
+from ..grafcet.expr import Value, edge_inputs, evaluate
 from ..grafcet.model import Grafcet
 from ..grafcet.semantics import (
     CONFLICT,
@@ -77,36 +77,48 @@ def _edge_inputs(g: Grafcet) -> set[str]:
     }
 
 
-def relevant_inputs(
-    g: Grafcet, st: State, justice: Sequence[Justice], edges: set[str]
-) -> list[str]:
-    """Return the inputs whose value can change the outcome of an event from ``st``."""
-    graph = g.graph
-    names = {v.name for v in g.inputs}
-    read: set[str] = set(edges)
-    steps: set[str] = set()
-    for a in st.situation.active:
-        steps.add(a)
-        for node in nx.descendants(graph, ("S", a)):
-            kind, n = node
-            if kind == "T":
-                read |= variables(g.transition_by_name[n].receptivity)
-            else:
-                steps.add(n)
-    for act in g.stored_actions:
-        if act.step in steps:
-            read |= variables(act.value)
-    for j in justice:
-        if j.step in st.situation.active:
-            read.add(j.input)
-    return [v.name for v in g.inputs if v.name in read and v.name in names]
+def events_from(
+    g: Grafcet, st: State, upfront: Sequence[str], inputs: Sequence[str], max_branches: int
+) -> list[tuple[dict[str, Value], State]]:
+    """Return the distinct events from ``st``: (the inputs they read, the successor).
+
+    ``successor`` is called with a partial input vector; when the reference semantics
+    reads an input that is not in it (a KeyError), the event is split on that input.
+    An outcome computed without reading an input is the outcome of both of its values,
+    so the leaves cover every input vector exactly. ``upfront`` inputs are always
+    assigned (edge inputs, recorded in the next state; justice inputs of active steps).
+    """
+    names = set(inputs)
+    out: list[tuple[dict[str, Value], State]] = []
+    stack: list[dict[str, Value]] = [
+        dict(zip(upfront, bits, strict=True))
+        for bits in reversed(list(itertools.product((False, True), repeat=len(upfront))))
+    ]
+    while stack:
+        if len(out) + len(stack) > max_branches:
+            raise TooLarge(
+                f"more than {max_branches} distinct events from one state"
+                " (the explicit checker's limit)"
+            )
+        partial = stack.pop()
+        try:
+            nxt, _ = successor(g, st, partial)
+        except KeyError as exc:
+            name = exc.args[0] if exc.args else None
+            if name not in names or name in partial:
+                raise
+            stack.append({**partial, name: True})
+            stack.append({**partial, name: False})  # popped first: false inputs first
+            continue
+        out.append((partial, nxt))
+    return out
 
 
 def build_graph(
     g: Grafcet,
     justice: Sequence[Justice],
     *,
-    max_inputs: int,
+    max_branches: int,
     max_states: int,
     max_events: int,
     deadline: float | None,
@@ -143,19 +155,14 @@ def build_graph(
             gr.succ[u][u] = {gr.full: tuple((n, False) for n in all_inputs)}
             gr.pred[u].add(u)
             continue
-        rel = relevant_inputs(g, st, justice, edges)
-        if len(rel) > max_inputs:
-            raise TooLarge(
-                f"{len(rel)} relevant inputs in one state (2^{len(rel)} events);"
-                f" the explicit checker's limit is {max_inputs}"
-            )
-        for bits in itertools.product((False, True), repeat=len(rel)):
+        active_justice = {j.input for j in justice if j.step in st.situation.active}
+        upfront = [n for n in all_inputs if n in edges or n in active_justice]
+        for partial, nxt in events_from(g, st, upfront, all_inputs, max_branches):
             events += 1
             if events > max_events:
                 raise TooLarge(f"more than {max_events} events (the explicit checker's limit)")
-            inputs = dict.fromkeys(all_inputs, False)
-            inputs.update(zip(rel, bits, strict=True))
-            nxt, _ = successor(g, st, inputs)
+            inputs: dict[str, Value] = dict.fromkeys(all_inputs, False)
+            inputs.update(partial)
             nxt = State(
                 nxt.situation, nxt.error, tuple(kv for kv in nxt.last_inputs if kv[0] in edges)
             )
@@ -167,7 +174,7 @@ def build_graph(
             for k, j in enumerate(justice):
                 if j.step not in st.situation.active or inputs[j.input]:
                     mask |= 1 << k
-            gr.succ[u].setdefault(w, {}).setdefault(mask, tuple(inputs.items()))
+            gr.succ[u].setdefault(w, {}).setdefault(mask, tuple(inputs.items()))  # type: ignore[arg-type]
             gr.pred[w].add(u)
     return gr
 
@@ -465,9 +472,10 @@ class ExplicitChecker:
     )
 
     def __init__(
-        self, *, max_inputs: int = 12, max_states: int = 20_000, max_events: int = 300_000
+        self, *, max_branches: int = 4096, max_states: int = 20_000, max_events: int = 300_000
     ) -> None:
-        self.max_inputs = max_inputs
+        """Limits: distinct events from one state, reachable states, events in all."""
+        self.max_branches = max_branches
         self.max_states = max_states
         self.max_events = max_events
 
@@ -506,7 +514,7 @@ class ExplicitChecker:
             gr = build_graph(
                 target.grafcet,
                 justice,
-                max_inputs=self.max_inputs,
+                max_branches=self.max_branches,
                 max_states=self.max_states,
                 max_events=self.max_events,
                 deadline=deadline,

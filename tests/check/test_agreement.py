@@ -47,10 +47,10 @@ SETTINGS = settings(
 
 @st.composite
 def plans(draw: st.DrawFn) -> Plan:
-    """Return a random plan: 2-3 vehicles, 1-4 commands each (7 at most), random conditions."""
+    """Return a random plan: 2-3 vehicles, 1-4 commands each (10 at most), random conditions."""
     n = draw(st.integers(2, 3))
     sizes = draw(
-        st.lists(st.integers(1, 4), min_size=n, max_size=n).filter(lambda xs: sum(xs) <= 7)
+        st.lists(st.integers(1, 4), min_size=n, max_size=n).filter(lambda xs: sum(xs) <= 10)
     )
     ids = [[f"c{v}_{k}" for k in range(size)] for v, size in enumerate(sizes)]
     every = [c for cs in ids for c in cs]

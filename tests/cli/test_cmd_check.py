@@ -95,9 +95,15 @@ def test_missing_file_is_bad_input(capsys: pytest.CaptureFixture[str]) -> None:
 
 
 def test_inconclusive_exits_3(capsys: pytest.CaptureFixture[str]) -> None:
-    code, out, _ = run(capsys, HANDOVER, "--ctl", "AG !error", "--backend", "explicit")
+    code, out, _ = run(capsys, HANDOVER, "--ctl", "AG !error", "--timeout", "0.000000001")
     assert code == 3
-    assert out.startswith("UNSUPPORTED") and "limit is 12" in out
+    assert out.startswith("TIMEOUT") and "timeout" in out
+
+
+def test_explicit_backend_on_the_handover(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = run(capsys, HANDOVER, "--ctl", "AG !error", "--backend", "explicit")
+    assert code == 0
+    assert out.startswith("HOLDS") and "[explicit," in out and "30 states" in out
 
 
 def test_bare_grafcet_defaults_to_no_assumption(capsys: pytest.CaptureFixture[str]) -> None:
