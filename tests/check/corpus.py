@@ -18,6 +18,7 @@ from grafcet2smv.ctl.resolve import resolve
 
 DATA = Path(__file__).resolve().parent.parent / "data" / "check"
 CF, NONE = COMMANDS_FINISH, NO_ASSUMPTION
+EXAMPLE = "../../../examples/package_handover.json"  # relative to DATA
 
 
 @dataclass(frozen=True)
@@ -226,6 +227,59 @@ CASES: tuple[Case, ...] = (
         H,
         "the output of a command is the continuous action of its step",
     ),
+    # --- examples/package_handover.json (the paper's use case): ugv start, to_package, grab,
+    # to_handover, drop, home, stop; uav takeoff (waits for ugv_drop), to_handover, grab,
+    # to_target, drop, home, land
+    C(
+        "example-handover-safety",
+        EXAMPLE,
+        "AG !(active(ugv_to_handover) & active(uav_to_handover))",
+        H,
+        "uav_to_handover comes after uav_takeoff, which waits for ugv_drop, after ugv_to_handover",
+    ),
+    C(
+        "example-grab-after-drop",
+        EXAMPLE,
+        "AG !(active(ugv_drop) & active(uav_grab))",
+        H,
+        "uav_grab needs ugv_dropDone, set when ugv_drop's step is left",
+    ),
+    C(
+        "example-takeoff-condition",
+        EXAMPLE,
+        "EF ugv_dropDone",
+        H,
+        "the ugv finishes its first five commands",
+    ),
+    C(
+        "example-takeoff-order",
+        EXAMPLE,
+        "AG (active(uav_takeoff) -> done(ugv_drop))",
+        H,
+        "uav_takeoff's step is entered only with ugv_dropDone",
+    ),
+    C(
+        "example-parallel",
+        EXAMPLE,
+        "EF (active(ugv_home) & active(uav_grab))",
+        H,
+        "after the drop the missions run in parallel: ugv_homeFinished false, the uav goes on",
+    ),
+    C(
+        "example-ex",
+        EXAMPLE,
+        "EX active(uav_takeoff)",
+        H,
+        "one event finishing the ugv's first five commands, with uav_takeoffFinished false",
+    ),
+    C(
+        "example-uav-ends-fair",
+        EXAMPLE,
+        "AF ended(uav)",
+        H,
+        "on fair paths the ugv reaches ugv_drop's end, then every uav command finishes",
+    ),
+    C("example-uav-ends-none", EXAMPLE, "AF ended(uav)", V, "ugv_start may never finish", NONE),
     # --- mutual_wait.json: ugv [u0, u1 (waits for a1)]; uav [a0, a1 (waits for u1)]
     C(
         "deadlock-cond",

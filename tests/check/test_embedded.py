@@ -140,3 +140,15 @@ def test_unknown_strategy_is_refused() -> None:
 
 def test_corpus_is_large_enough() -> None:
     assert len(CASES) >= 60
+
+
+def test_memory_error_is_memout(monkeypatch: pytest.MonkeyPatch) -> None:
+    import grafcet2smv.check.embedded.checker as mod
+
+    def boom(*args: object, **kwargs: object) -> None:
+        raise MemoryError
+
+    monkeypatch.setattr(mod, "build_model", boom)
+    t = target("mini_handover.json")
+    (r,) = EmbeddedChecker().check(t, [_q(t, "AG !error")])
+    assert r.status is Status.MEMOUT and r.trace is None
