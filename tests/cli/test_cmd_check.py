@@ -118,3 +118,29 @@ def test_cross_check_with_the_reference(capsys: pytest.CaptureFixture[str]) -> N
     )
     assert code == 0, err
     assert out.startswith("HOLDS") and "disagreement" not in err
+
+
+def test_cross_check_disagreement_is_an_error(
+    capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import grafcet2smv.check.crosscheck as cc
+    from grafcet2smv.check.base import get_checker
+
+    def fake(target, queries, backends, assumption, timeout):  # type: ignore[no-untyped-def]
+        rs = get_checker(backends[0]).check(target, queries, assumption=assumption)
+        return rs, ["disagreement: q: embedded says HOLDS, other says VIOLATED", "missing: its: x"]
+
+    monkeypatch.setattr(cc, "cross_check", fake)
+    code, out, err = run(capsys, MINI, "--ctl", "AG !error", "--cross-check", "its")
+    assert code == 3
+    assert out.startswith("HOLDS")
+    assert "error: disagreement: q: embedded says HOLDS" in err and "warning: missing: its" in err
+
+
+def test_help_does_not_import_the_bdd_package() -> None:
+    import subprocess
+    import sys
+
+    code = "import sys, grafcet2smv.cli.main; print('dd' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
