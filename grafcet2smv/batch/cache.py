@@ -32,7 +32,13 @@ def tree_digest(folder: Path) -> str:
     return h.hexdigest()
 
 
-def cache_key(plan_bytes: bytes, library_digest: str, backend: str, backend_version: str, options: Mapping[str, Any]) -> str:
+def cache_key(
+    plan_bytes: bytes,
+    library_digest: str,
+    backend: str,
+    backend_version: str,
+    options: Mapping[str, Any],
+) -> str:
     """Return the cache key of one plan's verification."""
     h = hashlib.sha256()
     for part in (

@@ -21,8 +21,12 @@ def changed_files(rev: str, cwd: Path | None = None, timeout: float = 60.0) -> s
     diff = run(["git", "diff", "--name-only", "--no-renames", rev, "--"], timeout=timeout, cwd=root)
     if diff.returncode != 0:
         raise InputError(f"--changed-since {rev}: {diff.stderr.strip() or 'git diff failed'}")
-    untracked = run(["git", "ls-files", "--others", "--exclude-standard"], timeout=timeout, cwd=root)
-    names = diff.stdout.splitlines() + (untracked.stdout.splitlines() if untracked.returncode == 0 else [])
+    untracked = run(
+        ["git", "ls-files", "--others", "--exclude-standard"], timeout=timeout, cwd=root
+    )
+    names = diff.stdout.splitlines() + (
+        untracked.stdout.splitlines() if untracked.returncode == 0 else []
+    )
     return {(root / n).resolve() for n in names if n.strip()}
 
 

@@ -27,7 +27,11 @@ def _is_plan_file(p: Path) -> bool:
             data = json.loads(p.read_bytes())
         except (OSError, ValueError):
             return True
-        return not isinstance(data, dict) or "missions" in data or data.get("format") == "grafcet2smv/plan@1"
+        return (
+            not isinstance(data, dict)
+            or "missions" in data
+            or data.get("format") == "grafcet2smv/plan@1"
+        )
     return name.endswith((".plan", ".tp"))
 
 

@@ -6,7 +6,7 @@ import json
 from collections.abc import Sequence
 
 from ..errors import InputError
-from .codec import decode_report
+from ..verify.codec import decode_report
 from .run import BatchResult
 
 JSON_FORMAT = "grafcet2smv/verify@1"
@@ -15,23 +15,30 @@ JSON_FORMAT = "grafcet2smv/verify@1"
 def merge_reports(texts: Sequence[tuple[str, str]]) -> BatchResult:
     """Return one BatchResult from (source, JSON text) pairs; a plan in two reports is an error."""
     reports = {}
-    bad: list[str] = []
     for source, text in texts:
         try:
             doc = json.loads(text)
         except json.JSONDecodeError as exc:
-            raise InputError(f"malformed JSON: {exc.msg}", source=source, line=exc.lineno, column=exc.colno) from None
+            raise InputError(
+                f"malformed JSON: {exc.msg}", source=source, line=exc.lineno, column=exc.colno
+            ) from None
         if not isinstance(doc, dict) or doc.get("format") != JSON_FORMAT:
-            raise InputError(f"not a grafcet2smv verify report (format {JSON_FORMAT})", source=source)
+            raise InputError(
+                f"not a grafcet2smv verify report (format {JSON_FORMAT})", source=source
+            )
         for i, plan in enumerate(doc.get("plans", [])):
             try:
                 report = decode_report(plan["data"])
             except (KeyError, TypeError, ValueError):
-                raise InputError("plan entry without its report data", source=source, path=f"plans[{i}]") from None
+                raise InputError(
+                    "plan entry without its report data", source=source, path=f"plans[{i}]"
+                ) from None
             if report.path in reports:
-                raise InputError(f"plan {report.path!r} is in two reports (shards overlap)", source=source, path=f"plans[{i}]")
+                raise InputError(
+                    f"plan {report.path!r} is in two reports (shards overlap)",
+                    source=source,
+                    path=f"plans[{i}]",
+                )
             reports[report.path] = report
-            if plan.get("bad_input"):
-                bad.append(report.path)
     ordered = tuple(reports[p] for p in sorted(reports))
-    return BatchResult(ordered, tuple(sorted(bad)))
+    return BatchResult(ordered)

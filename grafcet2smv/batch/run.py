@@ -19,9 +19,9 @@ from .. import __version__
 from ..check.runner import RunResult
 from ..check.verdict import Result, Status
 from ..errors import EXIT_BAD_INPUT
+from ..verify.codec import decode_report, encode_report
 from ..verify.model import Outcome, PlanReport, Rule, VerifyOptions, exit_code
 from .cache import ResultCache, cache_key, tree_digest
-from .codec import decode_report, encode_report
 from .pool import default_jobs, run_workers
 from .worker import job
 
@@ -48,18 +48,26 @@ class BatchOptions:
     shard: tuple[int, int] | None = None
 
 
+def is_bad_input(report: PlanReport) -> bool:
+    """Return True if the plan of ``report`` could not be read (bad input)."""
+    return any(o.result.extra.get("bad_input") is True for o in report.outcomes)
+
+
 @dataclass(frozen=True)
 class BatchResult:
     """The reports of every plan (sorted by path) and what the batch did."""
 
     reports: tuple[PlanReport, ...]
-    bad_input: tuple[str, ...] = ()  # paths of plans that were bad input
     cached: int = 0
     checked: int = 0
 
     @property
+    def bad_input(self) -> tuple[str, ...]:
+        return tuple(r.path for r in self.reports if is_bad_input(r))
+
+    @property
     def exit_code(self) -> int:
-        return EXIT_BAD_INPUT if self.bad_input else exit_code(list(self.reports))
+        return exit_code(list(self.reports))
 
 
 def code_digest() -> str:
@@ -69,35 +77,64 @@ def code_digest() -> str:
     pkg = Path(__file__).resolve().parents[1]
     h = hashlib.sha256(__version__.encode())
     for p in sorted(pkg.rglob("*.py")):
-        h.update(p.relative_to(pkg).as_posix().encode() + b"\0" + hashlib.sha256(p.read_bytes()).digest())
+        h.update(
+            p.relative_to(pkg).as_posix().encode() + b"\0" + hashlib.sha256(p.read_bytes()).digest()
+        )
     h.update(tree_digest(asset_dir("templates")).encode())
     return h.hexdigest()
 
 
-def _failure(path: Path, status: Status, message: str, elapsed: float) -> PlanReport:
-    res = Result("plan-verification", "", status, "batch", "none", elapsed, message=message)
-    outcome = Outcome("plan-verification", PLAN_RULE.id, PLAN_RULE.title, "batch", "error", (), (), "", "batch", res)
+def _failure(
+    path: Path, status: Status, message: str, elapsed: float, bad_input: bool = False
+) -> PlanReport:
+    extra: dict[str, object] = {"bad_input": True} if bad_input else {}
+    res = Result(
+        "plan-verification", "", status, "batch", "none", elapsed, message=message, extra=extra
+    )
+    outcome = Outcome(
+        "plan-verification",
+        PLAN_RULE.id,
+        PLAN_RULE.title,
+        "batch",
+        "error",
+        (),
+        (),
+        "",
+        "batch",
+        res,
+    )
     return PlanReport(str(path), path.stem, (outcome,), (PLAN_RULE,), time_s=elapsed)
 
 
-def _from_worker(path: Path, res: RunResult, timeout: float | None) -> tuple[PlanReport, bool]:
-    """Return (report, was bad input) of a worker's run."""
+def _from_worker(path: Path, res: RunResult, timeout: float | None) -> PlanReport:
+    """Return the report of a worker's run."""
     if res.timed_out:
-        return _failure(path, Status.TIMEOUT, f"verification did not finish within {timeout:g} s; the worker was killed", res.time_s), False
+        return _failure(
+            path,
+            Status.TIMEOUT,
+            f"verification did not finish within {timeout:g} s; the worker was killed",
+            res.time_s,
+        )
     try:
-        answer = json.loads(res.stdout.strip().splitlines()[-1]) if res.ok and res.stdout.strip() else None
+        answer = (
+            json.loads(res.stdout.strip().splitlines()[-1])
+            if res.ok and res.stdout.strip()
+            else None
+        )
     except ValueError:
         answer = None
     if isinstance(answer, dict) and "report" in answer:
         try:
-            return decode_report(answer["report"]), False
+            return decode_report(answer["report"])
         except (ValueError, KeyError, TypeError):
             pass
     if isinstance(answer, dict) and "error" in answer:
         err = answer["error"]
         bad = err.get("exit_code") == EXIT_BAD_INPUT
-        return _failure(path, Status.TOOL_ERROR, str(err.get("message")), res.time_s), bad
-    return _failure(path, Status.TOOL_ERROR, "the worker process failed:\n" + res.describe(), res.time_s), False
+        return _failure(path, Status.TOOL_ERROR, str(err.get("message")), res.time_s, bad)
+    return _failure(
+        path, Status.TOOL_ERROR, "the worker process failed:\n" + res.describe(), res.time_s
+    )
 
 
 def _conclusive(r: PlanReport) -> bool:
@@ -108,13 +145,18 @@ def verify_many(
     plans: Sequence[Path],
     options: BatchOptions,
     *,
+    in_process: bool = False,
     progress: Callable[[int, int, str], None] | None = None,
 ) -> BatchResult:
-    """Return the reports of ``plans`` (already discovered and filtered), sorted by path."""
+    """Return the reports of ``plans`` (already discovered and filtered), sorted by path.
+
+    ``in_process`` verifies in this process instead of workers (one plan, no
+    wall-clock timeout: the CLI's fast path); bad input is then raised, not reported.
+    """
     from ..check.base import get_checker
     from ..resources import asset_dir
 
-    vopts = replace(options.verify, jobs=1)
+    vopts = options.verify if in_process else replace(options.verify, jobs=1)
     cache = ResultCache(options.cache_dir) if options.cache_dir else None
     keys: dict[Path, str] = {}
     if cache is not None:
@@ -142,7 +184,6 @@ def verify_many(
                 pass
         todo.append(p)
     cached = len(reports)
-    bad: list[str] = []
     done = [0]
 
     def finished(p: Path, res: RunResult) -> None:
@@ -151,23 +192,31 @@ def verify_many(
             progress(done[0], len(todo), f"verified {p}")
 
     worker_opts = replace(vopts, timeout=vopts.timeout or options.timeout)
-    results = run_workers(
-        todo,
-        lambda _: [sys.executable, "-m", "grafcet2smv.batch.worker"],
-        jobs=options.jobs or default_jobs(),
-        timeout=options.timeout or 24 * 3600.0,
-        stdin_of=lambda p: job(str(p), worker_opts),
-        on_done=finished,
-    )
-    for p, res in results:
-        report, is_bad = _from_worker(p, res, options.timeout)
+    if todo and not in_process:
+        from ..library.load import load_library
+
+        load_library(Path(vopts.library) if vopts.library else None)  # one error, not one per plan
+    if in_process:
+        from ..verify import verify_plan
+
+        results = []
+        for p in todo:
+            report = verify_plan(p, vopts, progress=progress)
+            results.append((p, report))
+    else:
+        runs = run_workers(
+            todo,
+            lambda _: [sys.executable, "-m", "grafcet2smv.batch.worker"],
+            jobs=options.jobs or default_jobs(),
+            timeout=options.timeout or 24 * 3600.0,
+            stdin_of=lambda p: job(str(p), worker_opts),
+            on_done=finished,
+        )
+        results = [(p, _from_worker(p, res, options.timeout)) for p, res in runs]
+    for p, report in results:
         report = replace(report, path=str(p))
         reports[p] = report
-        if is_bad:
-            bad.append(str(p))
-        elif cache is not None and p in keys and _conclusive(report):
+        if cache is not None and p in keys and not is_bad_input(report) and _conclusive(report):
             cache.put(keys[p], encode_report(report))
     ordered = tuple(reports[p] for p in sorted(reports, key=lambda q: q.as_posix()))
-    return BatchResult(ordered, tuple(sorted(bad)), cached, len(todo))
-
-
+    return BatchResult(ordered, cached, len(todo))

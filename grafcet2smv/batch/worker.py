@@ -28,7 +28,7 @@ def main() -> int:
     opts = data["options"]
     opts["properties"] = tuple(opts.get("properties", ()))
     from ..verify import verify_plan
-    from .codec import encode_report
+    from ..verify.codec import encode_report
 
     try:
         report = verify_plan(data["plan"], VerifyOptions(**opts))

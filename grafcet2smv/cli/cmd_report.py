@@ -8,14 +8,22 @@ import typer
 
 from .common import write_output
 
-report_app = typer.Typer(help="Work with verify reports (merge the reports of CI shards).", no_args_is_help=True)
+report_app = typer.Typer(
+    help="Work with verify reports (merge the reports of CI shards).", no_args_is_help=True
+)
 
 
 @report_app.command("merge")
 def merge(
-    reports: list[Path] = typer.Argument(..., metavar="REPORT.json...", help="JSON reports written by 'verify --format json'."),
-    fmt: str = typer.Option("json", "--format", "-f", help="Format of the merged report: text, json, sarif or junit."),
-    output: Path = typer.Option(None, "-o", "--output", help="Write the merged report here instead of stdout."),
+    reports: list[Path] = typer.Argument(
+        ..., metavar="REPORT.json...", help="JSON reports written by 'verify --format json'."
+    ),
+    fmt: str = typer.Option(
+        "json", "--format", "-f", help="Format of the merged report: text, json, sarif or junit."
+    ),
+    output: Path = typer.Option(
+        None, "-o", "--output", help="Write the merged report here instead of stdout."
+    ),
 ) -> None:
     """Merge the JSON reports of shards into one report; exit with the merged verdict (0, 1, 2 or 3)."""
     from ..batch.merge import merge_reports
@@ -37,5 +45,3 @@ def merge(
 
 def register(app: typer.Typer) -> None:
     app.add_typer(report_app, name="report")
-
-

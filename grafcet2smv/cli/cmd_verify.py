@@ -38,7 +38,7 @@ def _progress() -> tuple[AbstractContextManager[Any], Any]:
 
 
 def verify(
-    plans: list[Path] = typer.Argument(
+    plans: list[str] = typer.Argument(
         ..., metavar="PLAN...", help="Mission plans (JSON or timepoint listing)."
     ),
     prop: list[str] = typer.Option(
@@ -70,14 +70,46 @@ def verify(
     output: Path = typer.Option(
         None, "-o", "--output", help="Write the report here instead of stdout."
     ),
-    jobs: int = typer.Option(1, "--jobs", "-j", min=1, help="Model-checking processes per plan."),
-    timeout: float = typer.Option(None, "--timeout", help="Seconds per model-checking call."),
+    jobs: int = typer.Option(
+        None,
+        "--jobs",
+        "-j",
+        min=1,
+        help="Plans verified at once, each in its own worker process (default: the core count);"
+        " with a single plan, the model-checking processes for it (default 1).",
+    ),
+    timeout: float = typer.Option(
+        None,
+        "--timeout",
+        help="Seconds per plan: a worker still running then is killed and its plan gets TIMEOUT"
+        " (also the budget of each model-checking call).",
+    ),
+    cache: Path = typer.Option(
+        Path(".grafcet2smv-cache"),
+        "--cache",
+        help="Result cache folder: unchanged plans are not checked again.",
+    ),
+    no_cache: bool = typer.Option(
+        False, "--no-cache", help="Neither read nor write the result cache."
+    ),
+    changed_since: str = typer.Option(
+        None,
+        "--changed-since",
+        metavar="REV",
+        help="Verify only the plans git says changed since REV.",
+    ),
+    shard: str = typer.Option(
+        None,
+        "--shard",
+        metavar="K/N",
+        help="Verify only shard K of N (deterministic split, for CI matrices).",
+    ),
 ) -> None:
     """Verify plans against the property library (exit 0 hold, 1 violated, 2 input, 3 unknown)."""
     from ..check.base import ASSUMPTIONS
     from ..errors import InputError
     from ..report import FORMATS
-    from ..verify import VerifyOptions, exit_code, verify_plan
+    from ..verify import VerifyOptions, exit_code
     from ..verify.model import ENGINES
 
     if fmt not in FORMATS:
@@ -94,16 +126,34 @@ def verify(
         cross_check=cross_check,
         assume=assume,
         timeout=timeout,
-        jobs=jobs,
+        jobs=jobs if jobs and len(plans) == 1 else 1,
     )
-    from ..library.load import load_library
+    from ..batch.changed import select_changed
+    from ..batch.discover import discover
+    from ..batch.run import BatchOptions, verify_many
+    from ..batch.shard import parse_shard, select_shard
 
-    lib = load_library(library)
-    reports = []
+    paths = discover(plans)
+    if changed_since:
+        paths = select_changed(paths, changed_since)
+    if shard:
+        k, n = parse_shard(shard)
+        paths = select_shard(paths, k, n)
+    if not paths:
+        warn("no plan to verify" + (" (none changed)" if changed_since else ""))
+    batch = BatchOptions(
+        verify=opts,
+        jobs=jobs or 0,
+        timeout=timeout,
+        cache_dir=None if no_cache else cache,
+        shard=parse_shard(shard) if shard else None,
+        changed_since=changed_since,
+    )
+    single = len(paths) == 1 and timeout is None
     bar, update = _progress()
     with bar:
-        for plan in plans:
-            reports.append(verify_plan(plan, opts, progress=update, library=lib))
+        result = verify_many(paths, batch, in_process=single, progress=update)
+    reports = list(result.reports)
     if fmt != "text":
         for r in reports:
             for w in r.warnings:

@@ -10,6 +10,8 @@ then the unary ``!``, ``AG AF AX EG EF EX`` and ``A[p U q]``, ``E[p U q]``.
 
 from __future__ import annotations
 
+from functools import cache
+
 import json
 
 from lark import Lark, Token, Transformer, UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, v_args
@@ -52,7 +54,10 @@ SIGNED_INT: /-?[0-9]+/
 %ignore WS
 """
 
-_parser = Lark(GRAMMAR, start="start", parser="lalr", lexer="contextual")
+@cache
+def _parser() -> Lark:
+    """Return the parser, built on first use (keeps CLI start-up fast)."""
+    return Lark(GRAMMAR, start="start", parser="lalr", lexer="contextual")
 
 
 class _Build(Transformer):
@@ -115,7 +120,7 @@ class _Build(Transformer):
 def parse_ctl(text: str, source: str | None = None) -> s.Formula:
     """Return the formula of ``text``; a FormulaError names the column on a syntax error."""
     try:
-        tree = _parser.parse(text)
+        tree = _parser().parse(text)
     except UnexpectedInput as exc:
         col = getattr(exc, "column", None)
         tok = getattr(exc, "token", None)

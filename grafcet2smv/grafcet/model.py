@@ -11,11 +11,13 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from enum import Enum
 from functools import cached_property
-from typing import Literal, Union
+from typing import TYPE_CHECKING, Literal, Union
 
-import networkx as nx
 
 from .expr import TRUE, Expr, IntExpr, Value
+
+if TYPE_CHECKING:
+    import networkx as nx
 
 
 class VarKind(str, Enum):
@@ -153,6 +155,8 @@ class Grafcet:
     @cached_property
     def graph(self) -> nx.DiGraph:
         """Return the bipartite step/transition graph: nodes ('S', name) and ('T', name)."""
+        import networkx as nx
+
         g = nx.DiGraph()
         for s in self.steps:
             g.add_node(("S", s.name), kind="step", initial=s.initial)

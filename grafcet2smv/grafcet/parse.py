@@ -10,6 +10,8 @@ Names declared as integers (``int_vars``) are integer terms, others Boolean.
 
 from __future__ import annotations
 
+from functools import cache
+
 import json
 
 from lark import Lark, Token, Tree, UnexpectedInput
@@ -67,7 +69,10 @@ CMPOP: "<=" | ">=" | "!=" | "=" | "<" | ">"
 %ignore WS
 """
 
-_parser = Lark(GRAMMAR, start="start", parser="lalr")
+@cache
+def _parser() -> Lark:
+    """Return the parser, built on first use (keeps CLI start-up fast)."""
+    return Lark(GRAMMAR, start="start", parser="lalr")
 
 
 def _fail(text: str, column: int | None, message: str, where: str | None) -> ModelError:
@@ -86,7 +91,7 @@ def parse_expr(
 ) -> Expr | IntExpr:
     """Return the Boolean (``want="bool"``) or integer (``want="int"``) expression of ``text``."""
     try:
-        tree = _parser.parse(text)
+        tree = _parser().parse(text)
     except UnexpectedInput as exc:
         col = getattr(exc, "column", None)
         tok = getattr(exc, "token", None)

@@ -4,8 +4,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import networkx as nx
-
 from ..errors import ModelError
 from .expr import Cmp, Expr, IntExpr, IntVar, Rising, Falling, StepVar, Var, walk
 from .model import ContinuousAction, Grafcet, StoredAction, VarKind
@@ -122,6 +120,8 @@ def validate(g: Grafcet) -> list[Problem]:
                     problems.append(Problem("type", where, f"value type does not match {a.variable!r}"))
             _check_expr(g, a.value, where, {VarKind.INPUT, VarKind.INTERNAL}, problems)
     if g.initial_steps:
+        import networkx as nx
+
         graph = g.graph
         reached = set()
         for s in g.initial_steps:

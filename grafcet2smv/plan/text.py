@@ -19,6 +19,8 @@ JSON -> listing -> JSON gives back the same plan.
 
 from __future__ import annotations
 
+from functools import cache
+
 import json
 import math
 import re
@@ -51,9 +53,12 @@ COMMENT: /#[^\n]*/
 %ignore WS_INLINE
 """
 
-_parser = Lark(
+@cache
+def _parser() -> Lark:
+    """Return the listing parser, built on first use."""
+    return Lark(
     GRAMMAR, start=["tp_line", "cont_line", "directive"], parser="lalr", propagate_positions=True
-)
+    )
 
 _NUMBER = re.compile(r"-?(?:0|[1-9][0-9]*)(?:\.[0-9]+)?(?:[eE][+-]?[0-9]+)?\Z")
 _BARE_OK = re.compile(r'[^\s="#,]+\Z')
@@ -90,7 +95,7 @@ class _Tree(Transformer):
 
 def _parse(text: str, start: str, lineno: int, source: str | None) -> Any:
     try:
-        return _Tree().transform(_parser.parse(text, start=start))
+        return _Tree().transform(_parser().parse(text, start=start))
     except UnexpectedInput as exc:
         at_end = isinstance(exc, UnexpectedToken) and exc.token.type == "$END"
         pos = exc.pos_in_stream

@@ -6,6 +6,7 @@ import json
 from collections.abc import Sequence
 
 from ..check.verdict import Result, Trace
+from ..verify.codec import encode_report
 from ..verify.model import PlanReport, exit_code
 
 FORMAT = "grafcet2smv/verify@1"
@@ -51,6 +52,7 @@ def report_data(reports: Sequence[PlanReport]) -> dict[str, object]:
                 "path": r.path,
                 "name": r.name,
                 "exit_code": r.exit_code,
+                "bad_input": any(o.result.extra.get("bad_input") is True for o in r.outcomes),
                 "time_s": round(r.time_s, 6),
                 "warnings": list(r.warnings),
                 "findings": [
@@ -74,6 +76,8 @@ def report_data(reports: Sequence[PlanReport]) -> dict[str, object]:
                     }
                     for o in r.outcomes
                 ],
+                # the complete report, for 'grafcet2smv report merge' (lossless)
+                "data": encode_report(r),
             }
             for r in reports
         ],

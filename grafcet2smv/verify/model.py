@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from ..check.verdict import Result, Status
-from ..errors import EXIT_OK, EXIT_TOOL_ERROR, EXIT_VIOLATED
+from ..errors import EXIT_BAD_INPUT, EXIT_OK, EXIT_TOOL_ERROR, EXIT_VIOLATED
 
 ENGINES = ("auto", "static", "mc", "both")
 
@@ -89,7 +89,11 @@ class PlanReport:
 
 
 def exit_code(reports: list[PlanReport] | tuple[PlanReport, ...]) -> int:
-    """Return 1 if a property is violated, else 3 if a verdict is inconclusive, else 0."""
+    """Return 2 if a plan was bad input, else 1 if a property is violated, else 3 if a verdict
+    is inconclusive, else 0. (A plan that could not be read, in a batch of plans, is reported
+    as one outcome whose result carries ``extra["bad_input"]``.)"""
+    if any(o.result.extra.get("bad_input") is True for r in reports for o in r.outcomes):
+        return EXIT_BAD_INPUT
     statuses = {o.status for r in reports for o in r.outcomes}
     if Status.VIOLATED in statuses:
         return EXIT_VIOLATED

@@ -1,6 +1,5 @@
 import json
 import subprocess
-from pathlib import Path
 
 import pytest
 
@@ -10,7 +9,10 @@ from grafcet2smv.batch.discover import discover
 from grafcet2smv.batch.shard import parse_shard, select_shard
 from grafcet2smv.errors import InputError
 
-PLAN = {"vehicles": [{"id": "u", "type": "UGV"}], "missions": [{"vehicle": "u", "commands": [{"id": "a", "command": "start"}]}]}
+PLAN = {
+    "vehicles": [{"id": "u", "type": "UGV"}],
+    "missions": [{"vehicle": "u", "commands": [{"id": "a", "command": "start"}]}],
+}
 
 
 @pytest.fixture
@@ -26,7 +28,12 @@ def repo(tmp_path):
 
 def test_folders_globs_and_files(repo):
     got = discover([str(repo / "plans")])
-    assert [p.relative_to(repo / "plans").as_posix() for p in got] == ["a.json", "b.json", "d.plan", "sub/c.json"]
+    assert [p.relative_to(repo / "plans").as_posix() for p in got] == [
+        "a.json",
+        "b.json",
+        "d.plan",
+        "sub/c.json",
+    ]
     assert [p.name for p in discover([str(repo / "plans" / "*.json")])] == ["a.json", "b.json"]
     # the same plan named twice is verified once; a named file is taken whatever it looks like
     assert len(discover([str(repo / "plans" / "a.json"), str(repo / "plans")])) == 4
@@ -48,7 +55,9 @@ def test_shards_partition_the_plans(tmp_path):
     assert all(len(select_shard(paths, k, 2, tmp_path)) > 10 for k in (1, 2))  # roughly balanced
     # stable: adding plans does not move the old ones
     more = paths + [tmp_path / "new.json"]
-    assert [p for p in select_shard(more, 1, 3, tmp_path) if p in paths] == select_shard(paths, 1, 3, tmp_path)
+    assert [p for p in select_shard(more, 1, 3, tmp_path) if p in paths] == select_shard(
+        paths, 1, 3, tmp_path
+    )
 
 
 @pytest.mark.parametrize("bad", ["0/2", "3/2", "1", "a/b", "1/0"])

@@ -1,5 +1,4 @@
 import json
-import os
 import stat
 import sys
 import time
@@ -8,11 +7,11 @@ from pathlib import Path
 
 import pytest
 
-from grafcet2smv.batch.codec import decode_report, encode_report
 from grafcet2smv.batch.discover import discover
 from grafcet2smv.batch.run import BatchOptions, verify_many
 from grafcet2smv.check.verdict import Status
 from grafcet2smv.verify import VerifyOptions, verify_plan
+from grafcet2smv.verify.codec import decode_report, encode_report
 
 ROOT = Path(__file__).resolve().parents[2]
 DATA = ROOT / "tests" / "data" / "batch"
@@ -22,12 +21,30 @@ def _plan(ids, x2=9.0):
     return {
         "vehicles": [{"id": "a", "type": "UGV"}, {"id": "b", "type": "UGV"}],
         "missions": [
-            {"vehicle": "a", "commands": [{"id": ids[0], "command": "start"},
-                                          {"id": ids[1], "command": "driveTo", "params": {"pos_x": 1.0, "pos_y": 1.0, "vel": 1.0}},
-                                          {"id": ids[2], "command": "stop"}]},
-            {"vehicle": "b", "commands": [{"id": ids[3], "command": "start"},
-                                          {"id": ids[4], "command": "driveTo", "params": {"pos_x": x2, "pos_y": 1.0, "vel": 1.0}},
-                                          {"id": ids[5], "command": "stop"}]},
+            {
+                "vehicle": "a",
+                "commands": [
+                    {"id": ids[0], "command": "start"},
+                    {
+                        "id": ids[1],
+                        "command": "driveTo",
+                        "params": {"pos_x": 1.0, "pos_y": 1.0, "vel": 1.0},
+                    },
+                    {"id": ids[2], "command": "stop"},
+                ],
+            },
+            {
+                "vehicle": "b",
+                "commands": [
+                    {"id": ids[3], "command": "start"},
+                    {
+                        "id": ids[4],
+                        "command": "driveTo",
+                        "params": {"pos_x": x2, "pos_y": 1.0, "vel": 1.0},
+                    },
+                    {"id": ids[5], "command": "stop"},
+                ],
+            },
         ],
     }
 
@@ -37,7 +54,9 @@ def plans(tmp_path):
     d = tmp_path / "plans"
     d.mkdir()
     (d / "one.json").write_text(json.dumps(_plan(["a0", "a1", "a2", "b0", "b1", "b2"]), indent=1))
-    (d / "clash.json").write_text(json.dumps(_plan(["a0", "a1", "a2", "b0", "b1", "b2"], x2=1.0), indent=1))
+    (d / "clash.json").write_text(
+        json.dumps(_plan(["a0", "a1", "a2", "b0", "b1", "b2"], x2=1.0), indent=1)
+    )
     (d / "bad.json").write_text('{"vehicles": [}')
     return d
 
@@ -90,7 +109,10 @@ def test_a_hanging_worker_is_killed_and_only_its_plan_times_out(tmp_path, monkey
     (d / "calm.json").write_text(json.dumps(_plan(["a0", "a1", "a2", "b0", "b1", "b2"])))
     (d / "stuck.json").write_text(json.dumps(_plan(["a0", "HANG_HERE", "a2", "b0", "b1", "b2"])))
     start = time.perf_counter()
-    res = verify_many(discover([str(d)]), BatchOptions(jobs=2, timeout=8.0, verify=VerifyOptions(backend="nusmv", engine="mc")))
+    res = verify_many(
+        discover([str(d)]),
+        BatchOptions(jobs=2, timeout=8.0, verify=VerifyOptions(backend="nusmv", engine="mc")),
+    )
     assert time.perf_counter() - start < 60
     by = {Path(r.path).name: r for r in res.reports}
     assert [o.status for o in by["stuck.json"].outcomes] == [Status.TIMEOUT]

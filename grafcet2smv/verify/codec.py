@@ -9,7 +9,7 @@ from __future__ import annotations
 from typing import Any
 
 from ..check.verdict import Result, Status, Trace, TraceState
-from ..verify.model import Finding, Outcome, PlanReport, Rule
+from .model import Finding, Outcome, PlanReport, Rule
 
 CODEC = "grafcet2smv/plan-report@1"
 
@@ -27,7 +27,12 @@ def encode_trace(t: Trace) -> dict[str, Any]:
         "kind": t.kind,
         "loop_start": t.loop_start,
         "states": [
-            {"active": sorted(s.active), "values": _pairs(s.values), "error": s.error, "inputs": _pairs(s.inputs)}
+            {
+                "active": sorted(s.active),
+                "values": _pairs(s.values),
+                "error": s.error,
+                "inputs": _pairs(s.inputs),
+            }
             for s in t.states
         ],
     }
@@ -37,7 +42,9 @@ def decode_trace(d: dict[str, Any]) -> Trace:
     return Trace(
         d["kind"],
         tuple(
-            TraceState(frozenset(s["active"]), _unpairs(s["values"]), s["error"], _unpairs(s["inputs"]))
+            TraceState(
+                frozenset(s["active"]), _unpairs(s["values"]), s["error"], _unpairs(s["inputs"])
+            )
             for s in d["states"]
         ),
         d["loop_start"],
@@ -55,14 +62,24 @@ def encode_result(r: Result) -> dict[str, Any]:
         "states": r.states,
         "trace": encode_trace(r.trace) if r.trace else None,
         "message": r.message,
-        "extra": {k: v for k, v in r.extra.items() if isinstance(v, str | int | float | bool | type(None))},
+        "extra": {
+            k: v for k, v in r.extra.items() if isinstance(v, str | int | float | bool | type(None))
+        },
     }
 
 
 def decode_result(d: dict[str, Any]) -> Result:
     return Result(
-        d["property"], d["formula"], Status(d["status"]), d["backend"], d["assumption"], d["time_s"],
-        d["states"], decode_trace(d["trace"]) if d["trace"] else None, d["message"], dict(d["extra"]),
+        d["property"],
+        d["formula"],
+        Status(d["status"]),
+        d["backend"],
+        d["assumption"],
+        d["time_s"],
+        d["states"],
+        decode_trace(d["trace"]) if d["trace"] else None,
+        d["message"],
+        dict(d["extra"]),
     )
 
 
@@ -76,12 +93,22 @@ def encode_report(r: PlanReport) -> dict[str, Any]:
         "warnings": list(r.warnings),
         "command_lines": dict(r.command_lines),
         "rules": [vars(rule) | {} for rule in r.rules],
-        "findings": [{"kind": f.kind, "message": f.message, "commands": list(f.commands)} for f in r.findings],
+        "findings": [
+            {"kind": f.kind, "message": f.message, "commands": list(f.commands)} for f in r.findings
+        ],
         "outcomes": [
             {
-                "id": o.id, "rule": o.rule, "title": o.title, "kind": o.kind, "severity": o.severity,
-                "commands": list(o.commands), "vehicles": list(o.vehicles), "formula": o.formula,
-                "engine": o.engine, "result": encode_result(o.result), "explanation": list(o.explanation),
+                "id": o.id,
+                "rule": o.rule,
+                "title": o.title,
+                "kind": o.kind,
+                "severity": o.severity,
+                "commands": list(o.commands),
+                "vehicles": list(o.vehicles),
+                "formula": o.formula,
+                "engine": o.engine,
+                "result": encode_result(o.result),
+                "explanation": list(o.explanation),
                 "cross": encode_result(o.cross) if o.cross else None,
             }
             for o in r.outcomes
@@ -98,9 +125,18 @@ def decode_report(d: dict[str, Any]) -> PlanReport:
         d["name"],
         tuple(
             Outcome(
-                o["id"], o["rule"], o["title"], o["kind"], o["severity"], tuple(o["commands"]),
-                tuple(o["vehicles"]), o["formula"], o["engine"], decode_result(o["result"]),
-                tuple(o["explanation"]), decode_result(o["cross"]) if o["cross"] else None,
+                o["id"],
+                o["rule"],
+                o["title"],
+                o["kind"],
+                o["severity"],
+                tuple(o["commands"]),
+                tuple(o["vehicles"]),
+                o["formula"],
+                o["engine"],
+                decode_result(o["result"]),
+                tuple(o["explanation"]),
+                decode_result(o["cross"]) if o["cross"] else None,
             )
             for o in d["outcomes"]
         ),

@@ -1,0 +1,198 @@
+"""The plan-repository workflow as a CI job runs it: the action's own script, shards, merge."""
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import yaml
+
+from grafcet2smv.plan.load import load_plan
+
+ROOT = Path(__file__).resolve().parents[2]
+REPO = ROOT / "examples" / "plan-repo"
+BIN = Path(sys.executable).parent
+
+
+def action_script() -> str:
+    action = yaml.safe_load((ROOT / "action.yml").read_text())
+    steps = [s for s in action["runs"]["steps"] if s.get("id") == "verify"]
+    assert len(steps) == 1 and "grafcet2smv verify" in steps[0]["run"]
+    return steps[0]["run"]
+
+
+def run_action(cwd: Path, sarif: str, args: str = "", plans: str = "plans/") -> tuple[int, float]:
+    out = cwd / "github_output"
+    env = {
+        **os.environ,
+        "PATH": f"{BIN}{os.pathsep}{os.environ['PATH']}",
+        "INPUT_PLANS": plans,
+        "INPUT_BACKEND": "embedded",
+        "INPUT_LIBRARY": "",
+        "INPUT_ARGS": args,
+        "INPUT_SARIF": sarif,
+        "GITHUB_OUTPUT": str(out),
+    }
+    t0 = time.perf_counter()
+    subprocess.run(
+        ["bash", "-c", action_script()],
+        cwd=cwd,
+        env=env,
+        check=True,
+        capture_output=True,
+        text=True,
+    )
+    elapsed = time.perf_counter() - t0
+    code = int(out.read_text().strip().split("=")[1])
+    out.unlink()
+    return code, elapsed
+
+
+def copy_repo(tmp_path: Path) -> Path:
+    dst = tmp_path / "repo"
+    shutil.copytree(REPO, dst)
+    return dst
+
+
+def line_of(path: Path, text: str) -> int:
+    return next(i for i, line in enumerate(path.read_text().splitlines(), start=1) if text in line)
+
+
+def test_action_script_verifies_the_repo_with_sarif_on_the_plan_lines_and_the_cache(tmp_path):
+    repo = copy_repo(tmp_path)
+    code, first = run_action(repo, "a.sarif")
+    assert code == 1  # some plans violate properties
+    sarif = json.loads((repo / "a.sarif").read_text())
+    results = sarif["runs"][0]["results"]
+    by_file: dict[str, list[dict]] = {}
+    for r in results:
+        loc = r["locations"][0]["physicalLocation"]
+        by_file.setdefault(loc["artifactLocation"]["uri"], []).append(r)
+    violated = {
+        uri.split("/")[-1]
+        for uri, rs in by_file.items()
+        if any(r.get("kind", "fail") == "fail" for r in rs)
+    }
+    assert violated == {
+        "mutual_wait.json",
+        "same_dock.json",
+        "shared_package.json",
+        "missing_drop.json",
+    }
+    # the same-place violation points at the line of a command it concerns
+    dock = repo / "plans" / "broken" / "same_dock.json"
+    lines = {
+        r["locations"][0]["physicalLocation"]["region"]["startLine"]
+        for uri, rs in by_file.items()
+        if uri.endswith("same_dock.json")
+        for r in rs
+        if "place" in r["ruleId"]
+    }
+    lp = load_plan(dock)
+    expected = {lp.line_of(lp.command_path(c)) for c in ("ugv1_to_dock", "ugv2_to_dock")}
+    assert lines and lines <= expected
+    assert (
+        line_of(dock, '"ugv1_to_dock"') - 1 in lines or line_of(dock, '"ugv2_to_dock"') - 1 in lines
+    )
+    # second run: everything from the cache, same report, much faster
+    code2, second = run_action(repo, "b.sarif")
+    assert code2 == 1
+    assert (repo / "b.sarif").read_bytes() == (repo / "a.sarif").read_bytes()
+    assert second < first / 4, (
+        first,
+        second,
+    )  # the strict 1/10 figure is measured in bench/batch.py
+
+
+def strip_times(x):
+    if isinstance(x, dict):
+        return {k: strip_times(v) for k, v in x.items() if k != "time_s"}
+    if isinstance(x, list):
+        return [strip_times(v) for v in x]
+    return x
+
+
+def cli(repo: Path, *args: str) -> int:
+    return subprocess.run(
+        [str(BIN / "grafcet2smv"), *args], cwd=repo, capture_output=True, text=True
+    ).returncode
+
+
+def test_shards_cover_every_plan_once_and_merge_to_the_unsharded_report(tmp_path):
+    repo = copy_repo(tmp_path)
+    assert cli(repo, "verify", "plans/", "--no-cache", "-f", "json", "-o", "all.json") == 1
+    for k in (1, 2):
+        cli(
+            repo,
+            "verify",
+            "plans/",
+            "--no-cache",
+            "--shard",
+            f"{k}/2",
+            "-f",
+            "json",
+            "-o",
+            f"s{k}.json",
+        )
+    shards = [json.loads((repo / f"s{k}.json").read_text()) for k in (1, 2)]
+    names = [p["path"] for s in shards for p in s["plans"]]
+    everything = json.loads((repo / "all.json").read_text())
+    assert (
+        sorted(names) == sorted(p["path"] for p in everything["plans"])
+        and len(names) == len(set(names)) == 12
+    )
+    assert all(s["plans"] for s in shards)  # both shards got work
+    assert (
+        cli(repo, "report", "merge", "s1.json", "s2.json", "-f", "json", "-o", "merged.json") == 1
+    )
+    merged = json.loads((repo / "merged.json").read_text())
+    assert strip_times(merged) == strip_times(everything)
+    # overlapping shards are refused
+    assert cli(repo, "report", "merge", "s1.json", "s1.json") == 2
+
+
+def test_changed_since_verifies_only_changed_plans(tmp_path):
+    repo = copy_repo(tmp_path)
+    git = lambda *a: subprocess.run(["git", *a], cwd=repo, check=True, capture_output=True)  # noqa: E731
+    git("init", "-q")
+    git("-c", "user.email=t@example.org", "-c", "user.name=t", "add", ".")
+    git("-c", "user.email=t@example.org", "-c", "user.name=t", "commit", "-qm", "plans")
+    assert (
+        cli(
+            repo,
+            "verify",
+            "plans/",
+            "--no-cache",
+            "--changed-since",
+            "HEAD",
+            "-f",
+            "json",
+            "-o",
+            "none.json",
+        )
+        == 0
+    )
+    assert json.loads((repo / "none.json").read_text())["plans"] == []
+    plan = repo / "plans" / "deliveries" / "convoy.json"
+    plan.write_text(plan.read_text().replace('"convoy"', '"convoy-2"'))
+    assert (
+        cli(
+            repo,
+            "verify",
+            "plans/",
+            "--no-cache",
+            "--changed-since",
+            "HEAD",
+            "-f",
+            "json",
+            "-o",
+            "one.json",
+        )
+        == 0
+    )
+    assert [p["path"] for p in json.loads((repo / "one.json").read_text())["plans"]] == [
+        "plans/deliveries/convoy.json"
+    ]
