@@ -1,14 +1,16 @@
 id: no-shared-place
-title: "{{ a }} ({{ va }}) and {{ b }} ({{ vb }}) are never under way to the same place at once"
+title: "{{ a }} ({{ va }}) and {{ b }} ({{ vb }}) are never at or under way to the same place at once"
 description: >
-  Two motion commands of different vehicles whose targets are the same place
-  (closer than the plan's safety_distance in x/y, or at the same x/y) are never
-  active at the same time: AG !(active(a) & active(b)).
+  Two commands of different vehicles at the same place (closer than the plan's
+  safety_distance in x/y, or at the same x/y) are never active at the same
+  time: AG !(active(a) & active(b)). The place of a motion command is its
+  target; that of a grab, drop, loiter or wait is where the vehicle's last
+  motion command took it.
 kind: ctl
 select:
   scope: pair
-  first: {category: [motion]}
-  second: {category: [motion]}
+  first: {category: [motion, pick, place, hold]}
+  second: {category: [motion, pick, place, hold]}
   relation: [different-vehicles, same-place]
 formula: "AG !({{ a | active }} & {{ b | active }})"
 assume: none

@@ -2,11 +2,15 @@
 
 A binding is a command, pair, mission or condition a pattern is instantiated for.
 
-"The same place" (relation ``same-place``): two motion commands of different
-vehicles whose targets are closer than the plan's ``safety_distance`` in x/y
-(or at exactly the same x/y, even when ``safety_distance`` is 0). Altitude is
-ignored: a UAV at (8, 3, 2) is at the same place as a UGV at (8, 3), since it
-hovers over it (spec/plan-format.md).
+"The same place" (relation ``same-place``): two commands of different vehicles
+whose places are closer than the plan's ``safety_distance`` in x/y (or at
+exactly the same x/y, even when ``safety_distance`` is 0). The place of a
+motion command is its target; the place of any other command is the target of
+the last motion command before it in its mission — the vehicle grabs, drops,
+loiters or lands where it went (the paper's handover pairs: the UGV dropping at
+the handover position while the UAV flies there). A command before any motion
+has no known place. Altitude is ignored: a UAV at (8, 3, 2) is at the same place
+as a UGV at (8, 3), since it hovers over it (spec/plan-format.md).
 """
 
 from __future__ import annotations
@@ -36,16 +40,31 @@ def _matches(cmd: Command, f: CommandFilter, vocab: Vocabulary) -> bool:
     return not f.category or vocab.category_of(cmd.command) in f.category
 
 
-def same_place(a: Command, b: Command, safety_distance: float) -> bool:
-    """Return True if two motion targets count as the same place (x/y only)."""
-    ta, tb = a.target, b.target
+def places(plan: Plan) -> dict[str, tuple[float, float]]:
+    """Return the place of every command that has one (see the module docstring)."""
+    out: dict[str, tuple[float, float]] = {}
+    for m in plan.missions:
+        here: tuple[float, float] | None = None
+        for c in m.commands:
+            here = c.target or here
+            if here is not None:
+                out[c.id] = here
+    return out
+
+
+def same_place(a: Command, b: Command, safety_distance: float, where: dict[str, tuple[float, float]] | None = None) -> bool:
+    """Return True if two commands' places count as the same place (x/y only)."""
+    ta = where.get(a.id) if where is not None else a.target
+    tb = where.get(b.id) if where is not None else b.target
     if ta is None or tb is None:
         return False
     d = math.dist(ta, tb)
     return d == 0.0 or d < safety_distance
 
 
-def _related(plan: Plan, a: Command, b: Command, relations: tuple[str, ...]) -> bool:
+def _related(
+    plan: Plan, a: Command, b: Command, relations: tuple[str, ...], where: dict[str, tuple[float, float]]
+) -> bool:
     ma, mb = plan.position_of[a.id], plan.position_of[b.id]
     for r in relations:
         if r == "different-vehicles" and ma[0] == mb[0]:
@@ -56,7 +75,7 @@ def _related(plan: Plan, a: Command, b: Command, relations: tuple[str, ...]) -> 
             return False
         if r == "same-object" and (a.object is None or a.object != b.object):
             return False
-        if r == "same-place" and (ma[0] == mb[0] or not same_place(a, b, plan.safety_distance)):
+        if r == "same-place" and (ma[0] == mb[0] or not same_place(a, b, plan.safety_distance, where)):
             return False
     return True
 
@@ -115,11 +134,12 @@ def bindings(sel: Selector, plan: Plan, vocab: Vocabulary) -> list[Binding]:
     seconds = [c for c in plan.commands.values() if _matches(c, sel.second, vocab)]
     symmetric = sel.first == sel.second and "second-after-first" not in sel.relation
     found: list[tuple[int, int]] = []
+    where = places(plan) if "same-place" in sel.relation else {}
     for a, candidates in _candidates(sel, plan, firsts, seconds):
         for b in candidates:
             if a.id == b.id or (symmetric and index[b.id] < index[a.id]):
                 continue
-            if _related(plan, a, b, sel.relation):
+            if _related(plan, a, b, sel.relation, where):
                 found.append((index[a.id], index[b.id]))
     cmds = list(plan.commands.values())
     out = []
@@ -159,15 +179,16 @@ def _candidates(
 def _close_pairs(
     plan: Plan, firsts: list[Command], seconds: list[Command]
 ) -> Iterator[tuple[Command, list[Command]]]:
-    """Return motion commands of different missions at the same place, by a sweep along x."""
+    """Return commands of different missions at the same place, by a sweep along x."""
     sd = plan.safety_distance
     mission_of = plan.mission_of
     first_ids = {c.id for c in firsts}
     second_ids = {c.id for c in seconds}
+    where = places(plan)
     points = sorted(
         (t[0], t[1], n, c)
         for n, c in enumerate({c.id: c for c in [*firsts, *seconds]}.values())
-        if (t := c.target) is not None
+        if (t := where.get(c.id)) is not None
     )
     near: dict[str, list[Command]] = {}
     by_id: dict[str, Command] = {}

@@ -137,3 +137,27 @@ def test_indexed_pair_search_equals_brute_force() -> None:
                 (a.id, b.id) for a, b in itertools.combinations(cmds, 2) if _related(p, a, b, rel)
             ]
             assert pairs(p, rel, cat) == brute, seed
+
+
+def test_a_command_is_at_the_place_its_last_motion_took_it() -> None:
+    from grafcet2smv.library.select import places
+    from grafcet2smv.plan.model import Plan
+
+    plan = Plan.model_validate(
+        {
+            "vehicles": [{"id": "u", "type": "UGV"}],
+            "missions": [
+                {
+                    "vehicle": "u",
+                    "commands": [
+                        {"id": "s", "command": "start"},
+                        {"id": "go", "command": "driveTo", "params": {"pos_x": 8.0, "pos_y": 3.0, "vel": 1.0}},
+                        {"id": "drop", "command": "drop", "params": {"object": "p"}},
+                        {"id": "back", "command": "driveTo", "params": {"pos_x": 0.0, "pos_y": 1.0, "vel": 1.0}},
+                        {"id": "wait", "command": "wait"},
+                    ],
+                }
+            ],
+        }
+    )
+    assert places(plan) == {"go": (8.0, 3.0), "drop": (8.0, 3.0), "back": (0.0, 1.0), "wait": (0.0, 1.0)}

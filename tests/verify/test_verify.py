@@ -80,9 +80,13 @@ def test_listing_plan_and_odd_ids() -> None:
 
 def test_property_selection() -> None:
     rep = verify_plan(HANDOVER, VerifyOptions(properties=("no-shared-place", "mission-ends[uav]")))
+    # the paper's handover-position pairs: driving/flying there, and dropping/grabbing there
     assert [o.id for o in rep.outcomes] == [
         "mission-ends[uav]",
         "no-shared-place[ugv_to_handover,uav_to_handover]",
+        "no-shared-place[ugv_to_handover,uav_grab]",
+        "no-shared-place[ugv_drop,uav_to_handover]",
+        "no-shared-place[ugv_drop,uav_grab]",
     ]
     rep = verify_plan(
         HANDOVER, VerifyOptions(properties=("dwyer.begin-precedes-motion",), engine="auto")
@@ -116,7 +120,10 @@ class Crasher:
 
 def test_cross_check_disagreement_is_a_tool_error(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setattr("grafcet2smv.verify.run.get_checker", lambda name: Liar())
-    rep = verify_plan(HANDOVER, VerifyOptions(cross_check=True, properties=("no-shared-place",)))
+    rep = verify_plan(
+        HANDOVER,
+        VerifyOptions(cross_check=True, properties=("no-shared-place[ugv_to_handover,uav_to_handover]",)),
+    )
     (o,) = rep.outcomes
     assert o.status == Status.TOOL_ERROR and "disagree" in o.result.message
     assert rep.exit_code == 3
@@ -134,7 +141,7 @@ def test_cli_exit_codes(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> N
     out = capsys.readouterr().out
     assert (
         "HOLDS  ugv_to_handover (ugv) and uav_to_handover (uav)"
-        " are never under way to the same place at once" in out
+        " are never at or under way to the same place at once" in out
     )
     assert main(["verify", str(DATA / "mutual_wait.json")]) == 1
     assert "circular wait" in capsys.readouterr().out
