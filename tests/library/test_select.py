@@ -106,7 +106,7 @@ def test_indexed_pair_search_equals_brute_force() -> None:
     import itertools
     import random
 
-    from grafcet2smv.library.select import _related
+    from grafcet2smv.library.select import _related, places
 
     for seed in range(60):
         rng = random.Random(seed)
@@ -134,7 +134,9 @@ def test_indexed_pair_search_equals_brute_force() -> None:
         ):
             cmds = [c for c in p.commands.values() if VOCAB.category_of(c.command) == cat]
             brute = [
-                (a.id, b.id) for a, b in itertools.combinations(cmds, 2) if _related(p, a, b, rel)
+                (a.id, b.id)
+                for a, b in itertools.combinations(cmds, 2)
+                if _related(p, a, b, rel, places(p))
             ]
             assert pairs(p, rel, cat) == brute, seed
 
