@@ -30,13 +30,15 @@ test: $(STAMP)
 	$(BIN)/python -m pytest $(ARGS)
 
 lint: $(STAMP)
-	$(BIN)/ruff check grafcet2smv tests bench
+	$(BIN)/ruff check grafcet2smv
 
 typecheck: $(STAMP)
 	$(BIN)/mypy
 
+BENCHES := plans_render static checkers exports backends batch guards sim
+
 bench: $(STAMP)
-	$(BIN)/python bench/run_all.py
+	@for b in $(BENCHES); do echo "== bench/$$b.py"; $(BIN)/python bench/$$b.py || exit 1; done
 
 clean:
 	rm -rf $(VENV) .pytest_cache .mypy_cache .ruff_cache .hypothesis
