@@ -12,7 +12,11 @@ def schema() -> None:
     from ..plan.model import Plan
 
     doc = Plan.model_json_schema()
-    doc = {"$schema": "https://json-schema.org/draft/2020-12/schema", "$id": "grafcet2smv/plan@1", **doc}
+    doc = {
+        "$schema": "https://json-schema.org/draft/2020-12/schema",
+        "$id": "grafcet2smv/plan@1",
+        **doc,
+    }
     typer.echo(json.dumps(doc, indent=2))
 
 

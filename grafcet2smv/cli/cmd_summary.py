@@ -30,7 +30,8 @@ def summary_text(g: Grafcet, pg: PlanGrafcet | None) -> str:
                 step = g.step_by_name[s]
                 out = [t for t in g.downstream(s)]
                 rec = ", ".join(
-                    f"{t.name}: {to_text(t.receptivity)}" + (" (final)" if not t.post else f" -> {','.join(t.post)}")
+                    f"{t.name}: {to_text(t.receptivity)}"
+                    + (" (final)" if not t.post else f" -> {','.join(t.post)}")
                     for t in out
                 )
                 origin = tr.steps[s]
@@ -39,24 +40,28 @@ def summary_text(g: Grafcet, pg: PlanGrafcet | None) -> str:
                 lines.append(f"  {mark:<8} {what:<52} {rec}")
         if g.internals:
             lines.append("\ncondition variables:")
-            for v in g.internals:
-                o = tr.variables[v.name]
+            for iv in g.internals:
+                o = tr.variables[iv.name]
                 lines.append(
-                    f"  {v.name}: set when {o.command} finishes (step {tr.command_step[o.command]});"
+                    f"  {iv.name}: set when {o.command} finishes (step {tr.command_step[o.command]});"
                     f" awaited by {', '.join(o.waiters)}"
                 )
         else:
             lines.append("\ncondition variables: none")
     else:
-        for s in g.steps:
-            lines.append(f"  step {s.name}{' (initial)' if s.initial else ''}")
+        for st in g.steps:
+            lines.append(f"  step {st.name}{' (initial)' if st.initial else ''}")
         for t in g.transitions:
-            lines.append(f"  transition {t.name}: {','.join(t.pre)} -> {','.join(t.post) or '(final)'} if {to_text(t.receptivity)}")
+            lines.append(
+                f"  transition {t.name}: {','.join(t.pre)} -> {','.join(t.post) or '(final)'} if {to_text(t.receptivity)}"
+            )
     return "\n".join(lines) + "\n"
 
 
 def summary(
-    plan: Path = typer.Argument(..., help="A plan (JSON or listing) or a GRAFCET model (.grafcet.json)."),
+    plan: Path = typer.Argument(
+        ..., help="A plan (JSON or listing) or a GRAFCET model (.grafcet.json)."
+    ),
 ) -> None:
     """Print the missions, steps, transitions and condition variables of the GRAFCET."""
     loaded = load_input(plan)

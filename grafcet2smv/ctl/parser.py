@@ -10,11 +10,18 @@ then the unary ``!``, ``AG AF AX EG EF EX`` and ``A[p U q]``, ``E[p U q]``.
 
 from __future__ import annotations
 
+import json
 from functools import cache
 
-import json
-
-from lark import Lark, Token, Transformer, UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, v_args
+from lark import (
+    Lark,
+    Token,
+    Transformer,
+    UnexpectedCharacters,
+    UnexpectedEOF,
+    UnexpectedInput,
+    v_args,
+)
 
 from ..errors import FormulaError
 from . import syntax as s
@@ -53,6 +60,7 @@ SIGNED_INT: /-?[0-9]+/
 %import common.WS
 %ignore WS
 """
+
 
 @cache
 def _parser() -> Lark:
@@ -105,8 +113,15 @@ class _Build(Transformer):
 
     @v_args(inline=True)
     def temporal(self, op: Token, a: s.Formula) -> s.Formula:
-        cls = {"AG": s.AG, "AF": s.AF, "AX": s.AX, "EG": s.EG, "EF": s.EF, "EX": s.EX}[str(op)]
-        return cls(a)
+        ops: dict[str, type[s.AG | s.AF | s.AX | s.EG | s.EF | s.EX]] = {
+            "AG": s.AG,
+            "AF": s.AF,
+            "AX": s.AX,
+            "EG": s.EG,
+            "EF": s.EF,
+            "EX": s.EX,
+        }
+        return ops[str(op)](a)
 
     @v_args(inline=True)
     def au(self, _a: Token, p: s.Formula, _u: Token, q: s.Formula) -> s.Formula:
@@ -124,14 +139,26 @@ def parse_ctl(text: str, source: str | None = None) -> s.Formula:
     except UnexpectedInput as exc:
         col = getattr(exc, "column", None)
         tok = getattr(exc, "token", None)
-        if isinstance(exc, UnexpectedEOF) or col in (None, -1) or (tok is not None and tok.type == "$END"):
+        if (
+            isinstance(exc, UnexpectedEOF)
+            or col in (None, -1)
+            or (tok is not None and tok.type == "$END")
+        ):
             col = len(text) + 1
             what = "unexpected end of formula"
         elif isinstance(exc, UnexpectedCharacters):
-            what = f"unexpected character {text[exc.pos_in_stream]!r}"
+            pos = exc.pos_in_stream if exc.pos_in_stream is not None else int(col) - 1
+            what = f"unexpected character {text[pos]!r}"
         else:
             tok = getattr(exc, "token", None)
-            what = f"unexpected {str(tok)!r}" if tok is not None and str(tok) else "unexpected end of formula"
+            what = (
+                f"unexpected {str(tok)!r}"
+                if tok is not None and str(tok)
+                else "unexpected end of formula"
+            )
         caret = f"\n    {text}\n    {' ' * (int(col) - 1)}^"
-        raise FormulaError(f"{what} at column {col}{caret}", source=source, column=int(col)) from None
-    return _Build().transform(tree)  # type: ignore[no-any-return]
+        raise FormulaError(
+            f"{what} at column {col}{caret}", source=source, column=int(col)
+        ) from None
+    formula: s.Formula = _Build().transform(tree)
+    return formula

@@ -69,7 +69,9 @@ def resolve(f: s.Formula, g: Grafcet, trace: TraceMap | None = None) -> s.Formul
                 return atom(s.Name(x.arg)) if x.arg in g.variable_by_name else _fail_var(x.arg)
             if x.func in PLAN_FUNCS:
                 if trace is None:
-                    raise FormulaError(f"{x.func}(...) needs a plan; this GRAFCET has no plan behind it")
+                    raise FormulaError(
+                        f"{x.func}(...) needs a plan; this GRAFCET has no plan behind it"
+                    )
                 return s.Pred(plan_atom(x.func, x.arg, g, trace), s.to_text(x))
             raise FormulaError(
                 f"unknown atom function {x.func!r}; known: {', '.join(PLAN_FUNCS)}, step, var"
@@ -84,18 +86,24 @@ def resolve(f: s.Formula, g: Grafcet, trace: TraceMap | None = None) -> s.Formul
                         f"{x.name!r} is an input; inputs belong to events, not states, and are not atoms"
                     )
                 if not decl.is_bool:
-                    raise FormulaError(f"{x.name!r} is an integer; compare it, e.g. '{x.name} >= 1'")
+                    raise FormulaError(
+                        f"{x.name!r} is an integer; compare it, e.g. '{x.name} >= 1'"
+                    )
                 return s.Pred(Var(x.name), x.name)
             if x.name.startswith("X") and x.name[1:] in g.step_by_name:
                 return s.Pred(StepVar(x.name[1:]), x.name)
-            known = [f"X{n}" for n in g.step_by_name] + [
-                v.name for v in g.variables if v.kind != VarKind.INPUT
-            ] + list(FLAGS)
+            known = (
+                [f"X{n}" for n in g.step_by_name]
+                + [v.name for v in g.variables if v.kind != VarKind.INPUT]
+                + list(FLAGS)
+            )
             raise _unknown("atom", x.name, known)
         if isinstance(x, s.Compare):
             decl = g.variable_by_name.get(x.name)
             if decl is None or decl.is_bool or decl.kind == VarKind.INPUT:
-                raise FormulaError(f"{x.name!r} is not an integer variable that a state can be compared on")
+                raise FormulaError(
+                    f"{x.name!r} is not an integer variable that a state can be compared on"
+                )
             return s.Pred(Cmp(x.op, IntVar(x.name), IntConst(x.value)), s.to_text(x))
         return x
 

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 from dataclasses import dataclass
-from typing import Union
 
 from ..grafcet.expr import Expr as StateExpr
 
@@ -130,9 +129,27 @@ class AU:
     right: Formula
 
 
-Formula = Union[
-    Bool, Name, Call, Compare, Pred, Flag, Not, And, Or, Implies, Iff, EX, AX, EF, AF, EG, AG, EU, AU
-]
+Formula = (
+    Bool
+    | Name
+    | Call
+    | Compare
+    | Pred
+    | Flag
+    | Not
+    | And
+    | Or
+    | Implies
+    | Iff
+    | EX
+    | AX
+    | EF
+    | AF
+    | EG
+    | AG
+    | EU
+    | AU
+)
 UNARY = (Not, EX, AX, EF, AF, EG, AG)
 BINARY = (And, Or, Implies, Iff, EU, AU)
 TEMPORAL = (EX, AX, EF, AF, EG, AG, EU, AU)

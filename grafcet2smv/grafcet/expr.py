@@ -12,7 +12,6 @@ import json
 import re
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
-from typing import Union
 
 CMP_OPS = ("=", "!=", "<", "<=", ">", ">=")
 
@@ -104,9 +103,9 @@ class Cmp:
             raise ValueError(f"unknown comparison {self.op!r}")
 
 
-Expr = Union[Const, Var, StepVar, Rising, Falling, Not, And, Or, Cmp]
-IntExpr = Union[IntConst, IntVar, Add, Sub]
-Value = Union[bool, int]
+Expr = Const | Var | StepVar | Rising | Falling | Not | And | Or | Cmp
+IntExpr = IntConst | IntVar | Add | Sub
+Value = bool | int
 
 TRUE = Const(True)
 FALSE = Const(False)
@@ -229,7 +228,11 @@ _KEYWORDS = {"X", "rise", "fall", "TRUE", "FALSE"}
 
 def _name(name: str) -> str:
     """Return a variable name as the expression parser reads it (quoted unless plain)."""
-    if re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", name) and name not in _KEYWORDS and not re.fullmatch(r"X[0-9A-Za-z_]+", name):
+    if (
+        re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", name)
+        and name not in _KEYWORDS
+        and not re.fullmatch(r"X[0-9A-Za-z_]+", name)
+    ):
         return name
     return json.dumps(name, ensure_ascii=False)
 

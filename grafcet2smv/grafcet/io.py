@@ -38,7 +38,7 @@ from .model import (
 from .parse import parse_expr
 from .validate import validate
 
-GRAFCET_FORMAT = "grafcet2smv/grafcet@1"
+GRAFCET_FORMAT: Literal["grafcet2smv/grafcet@1"] = "grafcet2smv/grafcet@1"
 Name = Annotated[str, Field(min_length=1)]
 
 
@@ -104,15 +104,23 @@ def grafcet_from_json(text: str, source: str | None = None) -> Grafcet:
     def err(path: tuple[str | int, ...], message: str) -> ModelError:
         pos = locate(text, path)
         return ModelError(
-            message, source=source, path=format_path(path) or None,
-            line=pos[0] if pos else None, column=pos[1] if pos else None,
+            message,
+            source=source,
+            path=format_path(path) or None,
+            line=pos[0] if pos else None,
+            column=pos[1] if pos else None,
         )
 
     try:
         doc = _Grafcet.model_validate(data)
     except ValidationError as exc:
         first = exc.errors(include_url=False)[0]
-        loc = tuple(k for k in first["loc"] if isinstance(k, str | int) and k not in ("_Continuous", "_Stored", "_Range", "literal['bool']"))
+        loc = tuple(
+            k
+            for k in first["loc"]
+            if isinstance(k, str | int)
+            and k not in ("_Continuous", "_Stored", "_Range", "literal['bool']")
+        )
         raise err(loc, first["msg"]) from None
     int_vars = {v.name for v in doc.variables if not isinstance(v.type, str)}
 
@@ -135,15 +143,33 @@ def grafcet_from_json(text: str, source: str | None = None) -> Grafcet:
     actions: list[Action] = []
     for i, a in enumerate(doc.actions):
         if isinstance(a, _Continuous):
-            actions.append(ContinuousAction(a.step, a.output, expr(("actions", i, "condition"), a.condition), a.label))
+            actions.append(
+                ContinuousAction(
+                    a.step, a.output, expr(("actions", i, "condition"), a.condition), a.label
+                )
+            )
         else:
             want = "int" if a.variable in int_vars else "bool"
-            actions.append(StoredAction(a.step, a.variable, expr(("actions", i, "value"), a.value, want), a.when, a.label))
+            actions.append(
+                StoredAction(
+                    a.step,
+                    a.variable,
+                    expr(("actions", i, "value"), a.value, want),
+                    a.when,
+                    a.label,
+                )
+            )
     g = Grafcet(
         name=doc.name,
         steps=tuple(Step(s.name, s.initial, s.comment) for s in doc.steps),
         transitions=tuple(
-            Transition(t.name, tuple(t.pre), tuple(t.post), expr(("transitions", i, "receptivity"), t.receptivity), t.comment)
+            Transition(
+                t.name,
+                tuple(t.pre),
+                tuple(t.post),
+                expr(("transitions", i, "receptivity"), t.receptivity),
+                t.comment,
+            )
             for i, t in enumerate(doc.transitions)
         ),
         variables=variables,
@@ -207,7 +233,12 @@ def grafcet_to_json(g: Grafcet) -> str:
             if a.condition != TRUE:
                 d["condition"] = to_text(a.condition, ascii_only=True)
         else:
-            d = {"step": a.step, "variable": a.variable, "value": to_text(a.value, ascii_only=True), "when": a.when}
+            d = {
+                "step": a.step,
+                "variable": a.variable,
+                "value": to_text(a.value, ascii_only=True),
+                "when": a.when,
+            }
         if a.label:
             d["label"] = a.label
         return d
@@ -216,7 +247,11 @@ def grafcet_to_json(g: Grafcet) -> str:
         "format": GRAFCET_FORMAT,
         "name": g.name,
         "steps": [
-            {"name": s.name, **({"initial": True} if s.initial else {}), **({"comment": s.comment} if s.comment else {})}
+            {
+                "name": s.name,
+                **({"initial": True} if s.initial else {}),
+                **({"comment": s.comment} if s.comment else {}),
+            }
             for s in g.steps
         ],
         "transitions": [

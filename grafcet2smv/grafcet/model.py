@@ -11,8 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from enum import Enum
 from functools import cached_property
-from typing import TYPE_CHECKING, Literal, Union
-
+from typing import TYPE_CHECKING, Literal
 
 from .expr import TRUE, Expr, IntExpr, Value
 
@@ -36,7 +35,7 @@ class IntRange:
     hi: int
 
 
-VarType = Union[Literal["bool"], IntRange]
+VarType = Literal["bool"] | IntRange
 
 
 @dataclass(frozen=True)
@@ -95,7 +94,7 @@ class StoredAction:
     label: str = ""
 
 
-Action = Union[ContinuousAction, StoredAction]
+Action = ContinuousAction | StoredAction
 
 
 @dataclass(frozen=True)

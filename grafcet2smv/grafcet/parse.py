@@ -10,9 +10,8 @@ Names declared as integers (``int_vars``) are integer terms, others Boolean.
 
 from __future__ import annotations
 
-from functools import cache
-
 import json
+from functools import cache
 
 from lark import Lark, Token, Tree, UnexpectedInput
 
@@ -69,6 +68,7 @@ CMPOP: "<=" | ">=" | "!=" | "=" | "<" | ">"
 %ignore WS
 """
 
+
 @cache
 def _parser() -> Lark:
     """Return the parser, built on first use (keeps CLI start-up fast)."""
@@ -80,6 +80,12 @@ def _fail(text: str, column: int | None, message: str, where: str | None) -> Mod
     return ModelError(f"{message}{caret}", path=where, column=column)
 
 
+def _col(node: object) -> int | None:
+    """Return the column of a token (None for a subtree)."""
+    col = getattr(node, "column", None)
+    return col if isinstance(col, int) else None
+
+
 def _name(tree: Tree) -> str:
     tok = tree.children[0]
     assert isinstance(tok, Token)
@@ -87,7 +93,10 @@ def _name(tree: Tree) -> str:
 
 
 def parse_expr(
-    text: str, int_vars: frozenset[str] | set[str] = frozenset(), where: str | None = None, want: str = "bool"
+    text: str,
+    int_vars: frozenset[str] | set[str] = frozenset(),
+    where: str | None = None,
+    want: str = "bool",
 ) -> Expr | IntExpr:
     """Return the Boolean (``want="bool"``) or integer (``want="int"``) expression of ``text``."""
     try:
@@ -119,7 +128,7 @@ def parse_expr(
                 v = str(t.children[0])
                 if v in ("0", "1"):
                     return TRUE if v == "1" else FALSE
-                raise _fail(text, t.children[0].column, f"{v} is not a Boolean (use 1 or 0)", where)  # type: ignore[union-attr]
+                raise _fail(text, _col(t.children[0]), f"{v} is not a Boolean (use 1 or 0)", where)
             if d == "step":
                 return StepVar(str(t.children[0])[1:])
             if d == "step_quoted":
@@ -131,7 +140,9 @@ def parse_expr(
             if d == "name":
                 n = _name(t)
                 if n in int_vars:
-                    raise _fail(text, t.children[0].column, f"{n!r} is an integer; compare it", where)  # type: ignore[union-attr]
+                    raise _fail(
+                        text, _col(t.children[0]), f"{n!r} is an integer; compare it", where
+                    )
                 return Var(n)
             if d == "arith":
                 raise _fail(text, None, "an integer sum where a condition is expected", where)
@@ -145,7 +156,9 @@ def parse_expr(
             if d == "name":
                 n = _name(t)
                 if n not in int_vars:
-                    raise _fail(text, t.children[0].column, f"{n!r} is not an integer variable", where)  # type: ignore[union-attr]
+                    raise _fail(
+                        text, _col(t.children[0]), f"{n!r} is not an integer variable", where
+                    )
                 return IntVar(n)
             if d == "arith":
                 left, sign, right = t.children

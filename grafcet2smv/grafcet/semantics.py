@@ -68,13 +68,19 @@ def initial_situation(g: Grafcet) -> Situation:
     return Situation(g.initial_steps, tuple((v.name, v.init) for v in g.internals))
 
 
-def firable(g: Grafcet, sit: Situation, inputs: Mapping[str, Value], previous: Mapping[str, Value] | None = None) -> tuple[str, ...]:
+def firable(
+    g: Grafcet,
+    sit: Situation,
+    inputs: Mapping[str, Value],
+    previous: Mapping[str, Value] | None = None,
+) -> tuple[str, ...]:
     """Return the names of the transitions enabled and receptive under ``inputs``."""
     env = {**sit.env, **inputs}
     return tuple(
         t.name
         for t in g.transitions
-        if all(p in sit.active for p in t.pre) and evaluate(t.receptivity, env, sit.active, previous)
+        if all(p in sit.active for p in t.pre)
+        and evaluate(t.receptivity, env, sit.active, previous)
     )
 
 
@@ -94,7 +100,9 @@ def fire(
     entering = act - sit.active
     writes: dict[str, tuple[Value, str]] = {}
     for a in g.stored_actions:
-        if (a.when == "deactivation" and a.step in leaving) or (a.when == "activation" and a.step in entering):
+        if (a.when == "deactivation" and a.step in leaving) or (
+            a.when == "activation" and a.step in entering
+        ):
             decl = g.variable_by_name[a.variable]
             value: Value = (
                 evaluate(a.value, env, sit.active) if decl.is_bool else eval_int(a.value, env)  # type: ignore[arg-type]
@@ -151,7 +159,8 @@ def event(
                 sit,
                 tuple(firings),
                 UNSTABLE,
-                "unstable: the transient evolution cycles through " + " -> ".join(str(s) for s in cycle),
+                "unstable: the transient evolution cycles through "
+                + " -> ".join(str(s) for s in cycle),
             )
         seen[current] = len(trail)
         trail.append(current)
@@ -193,11 +202,14 @@ def uses_edges(g: Grafcet) -> bool:
     from .expr import edge_inputs
 
     return any(edge_inputs(t.receptivity) for t in g.transitions) or any(
-        edge_inputs(a.value) for a in g.stored_actions  # type: ignore[arg-type]
+        edge_inputs(a.value)  # type: ignore[arg-type]
+        for a in g.stored_actions
     )
 
 
-def successor(g: Grafcet, state: State, inputs: Mapping[str, Value]) -> tuple[State, EventOutcome | None]:
+def successor(
+    g: Grafcet, state: State, inputs: Mapping[str, Value]
+) -> tuple[State, EventOutcome | None]:
     """Return the Kripke successor of ``state`` under the event ``inputs``.
 
     Error states are sinks (a self-loop): the flags stay set and the situation
@@ -209,5 +221,3 @@ def successor(g: Grafcet, state: State, inputs: Mapping[str, Value]) -> tuple[St
     out = event(g, state.situation, inputs, previous)
     keep = tuple(sorted(inputs.items())) if uses_edges(g) else ()
     return State(out.situation, out.error, keep), out
-
-

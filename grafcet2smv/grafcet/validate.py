@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ..errors import ModelError
-from .expr import Cmp, Expr, IntExpr, IntVar, Rising, Falling, StepVar, Var, walk
+from .expr import Cmp, Expr, Falling, IntExpr, IntVar, Rising, StepVar, Var, walk
 from .model import ContinuousAction, Grafcet, StoredAction, VarKind
 
 
@@ -46,12 +46,18 @@ def _check_expr(
                 )
             if isinstance(node, Rising | Falling) and decl.kind != VarKind.INPUT:
                 problems.append(
-                    Problem("edge-not-input", where, f"edges apply to inputs only, not {node.name!r}")
+                    Problem(
+                        "edge-not-input", where, f"edges apply to inputs only, not {node.name!r}"
+                    )
                 )
             if isinstance(node, IntVar) and decl.is_bool:
-                problems.append(Problem("type", where, f"{node.name!r} is Boolean, used as an integer"))
+                problems.append(
+                    Problem("type", where, f"{node.name!r} is Boolean, used as an integer")
+                )
             if isinstance(node, Var | Rising | Falling) and not decl.is_bool:
-                problems.append(Problem("type", where, f"{node.name!r} is an integer, used as a Boolean"))
+                problems.append(
+                    Problem("type", where, f"{node.name!r} is an integer, used as a Boolean")
+                )
         elif isinstance(node, Cmp):
             pass
 
@@ -67,7 +73,9 @@ def validate(g: Grafcet) -> list[Problem]:
         seen: set[str] = set()
         for n in names:
             if n in seen:
-                problems.append(Problem("duplicate-name", f"{kind} {n}", f"{kind} name {n!r} is used twice"))
+                problems.append(
+                    Problem("duplicate-name", f"{kind} {n}", f"{kind} name {n!r} is used twice")
+                )
             seen.add(n)
     if not g.steps:
         problems.append(Problem("no-steps", g.name, "the GRAFCET has no steps"))
@@ -88,49 +96,79 @@ def validate(g: Grafcet) -> list[Problem]:
             rng = v.type
             assert not isinstance(rng, str)
             if rng.lo > rng.hi:
-                problems.append(Problem("type", f"variable {v.name}", f"empty range {rng.lo}..{rng.hi}"))
+                problems.append(
+                    Problem("type", f"variable {v.name}", f"empty range {rng.lo}..{rng.hi}")
+                )
             elif isinstance(v.init, bool) or not rng.lo <= int(v.init) <= rng.hi:
                 problems.append(
-                    Problem("type", f"variable {v.name}", f"initial value {v.init!r} outside {rng.lo}..{rng.hi}")
+                    Problem(
+                        "type",
+                        f"variable {v.name}",
+                        f"initial value {v.init!r} outside {rng.lo}..{rng.hi}",
+                    )
                 )
         elif not isinstance(v.init, bool):
-            problems.append(Problem("type", f"variable {v.name}", "a Boolean needs a Boolean initial value"))
+            problems.append(
+                Problem("type", f"variable {v.name}", "a Boolean needs a Boolean initial value")
+            )
         if v.kind == VarKind.INPUT and v.init is not False:
-            problems.append(Problem("input-init", f"variable {v.name}", "inputs have no initial value"))
+            problems.append(
+                Problem("input-init", f"variable {v.name}", "inputs have no initial value")
+            )
     for i, a in enumerate(g.actions):
         where = f"action {i} of step {a.step}"
         if a.step not in g.step_by_name:
-            problems.append(Problem("unknown-step", where, f"is attached to unknown step {a.step!r}"))
+            problems.append(
+                Problem("unknown-step", where, f"is attached to unknown step {a.step!r}")
+            )
         if isinstance(a, ContinuousAction):
             decl = g.variable_by_name.get(a.output)
             if decl is None or decl.kind != VarKind.OUTPUT or not decl.is_bool:
                 problems.append(
-                    Problem("action-target", where, f"continuous actions write Boolean outputs; {a.output!r} is not one")
+                    Problem(
+                        "action-target",
+                        where,
+                        f"continuous actions write Boolean outputs; {a.output!r} is not one",
+                    )
                 )
             _check_expr(g, a.condition, where, {VarKind.INTERNAL}, problems)
         elif isinstance(a, StoredAction):
             decl = g.variable_by_name.get(a.variable)
             if decl is None or decl.kind != VarKind.INTERNAL:
                 problems.append(
-                    Problem("action-target", where, f"stored actions write internal variables; {a.variable!r} is not one")
+                    Problem(
+                        "action-target",
+                        where,
+                        f"stored actions write internal variables; {a.variable!r} is not one",
+                    )
                 )
             else:
-                is_int_value = isinstance(a.value, IntVar) or type(a.value).__name__ in ("IntConst", "Add", "Sub")
+                is_int_value = isinstance(a.value, IntVar) or type(a.value).__name__ in (
+                    "IntConst",
+                    "Add",
+                    "Sub",
+                )
                 if decl.is_bool == is_int_value:
-                    problems.append(Problem("type", where, f"value type does not match {a.variable!r}"))
+                    problems.append(
+                        Problem("type", where, f"value type does not match {a.variable!r}")
+                    )
             _check_expr(g, a.value, where, {VarKind.INPUT, VarKind.INTERNAL}, problems)
     if g.initial_steps:
         import networkx as nx
 
         graph = g.graph
         reached = set()
-        for s in g.initial_steps:
-            if ("S", s) in graph:
-                reached |= nx.descendants(graph, ("S", s)) | {("S", s)}
-        for s in g.steps:
-            if ("S", s.name) not in reached:
+        for init in g.initial_steps:
+            if ("S", init) in graph:
+                reached |= nx.descendants(graph, ("S", init)) | {("S", init)}
+        for step in g.steps:
+            if ("S", step.name) not in reached:
                 problems.append(
-                    Problem("unreachable-step", f"step {s.name}", "cannot be reached from an initial step")
+                    Problem(
+                        "unreachable-step",
+                        f"step {step.name}",
+                        "cannot be reached from an initial step",
+                    )
                 )
     return problems
 

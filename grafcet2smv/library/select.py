@@ -52,7 +52,12 @@ def places(plan: Plan) -> dict[str, tuple[float, float]]:
     return out
 
 
-def same_place(a: Command, b: Command, safety_distance: float, where: dict[str, tuple[float, float]] | None = None) -> bool:
+def same_place(
+    a: Command,
+    b: Command,
+    safety_distance: float,
+    where: dict[str, tuple[float, float]] | None = None,
+) -> bool:
     """Return True if two commands' places count as the same place (x/y only)."""
     ta = where.get(a.id) if where is not None else a.target
     tb = where.get(b.id) if where is not None else b.target
@@ -63,7 +68,11 @@ def same_place(a: Command, b: Command, safety_distance: float, where: dict[str, 
 
 
 def _related(
-    plan: Plan, a: Command, b: Command, relations: tuple[str, ...], where: dict[str, tuple[float, float]]
+    plan: Plan,
+    a: Command,
+    b: Command,
+    relations: tuple[str, ...],
+    where: dict[str, tuple[float, float]],
 ) -> bool:
     ma, mb = plan.position_of[a.id], plan.position_of[b.id]
     for r in relations:
@@ -75,7 +84,9 @@ def _related(
             return False
         if r == "same-object" and (a.object is None or a.object != b.object):
             return False
-        if r == "same-place" and (ma[0] == mb[0] or not same_place(a, b, plan.safety_distance, where)):
+        if r == "same-place" and (
+            ma[0] == mb[0] or not same_place(a, b, plan.safety_distance, where)
+        ):
             return False
     return True
 

@@ -253,7 +253,9 @@ def check_references(plan: Plan, locator: Locator, source: str | None = None) ->
     return warnings
 
 
-def plan_from_data(data: object, locator: Locator, source: str | None = None) -> tuple[Plan, list[PlanWarning]]:
+def plan_from_data(
+    data: object, locator: Locator, source: str | None = None
+) -> tuple[Plan, list[PlanWarning]]:
     """Return the validated plan of a JSON value."""
     if not isinstance(data, dict):
         raise PlanError("a plan must be a JSON object", source=source, line=1, column=1)

@@ -19,11 +19,10 @@ JSON -> listing -> JSON gives back the same plan.
 
 from __future__ import annotations
 
-from functools import cache
-
 import json
 import math
 import re
+from functools import cache
 from typing import Any
 
 from lark import Lark, Token, Transformer, UnexpectedInput, UnexpectedToken, v_args
@@ -53,12 +52,17 @@ COMMENT: /#[^\n]*/
 %ignore WS_INLINE
 """
 
+
 @cache
 def _parser() -> Lark:
     """Return the listing parser, built on first use."""
     return Lark(
-    GRAMMAR, start=["tp_line", "cont_line", "directive"], parser="lalr", propagate_positions=True
+        GRAMMAR,
+        start=["tp_line", "cont_line", "directive"],
+        parser="lalr",
+        propagate_positions=True,
     )
+
 
 _NUMBER = re.compile(r"-?(?:0|[1-9][0-9]*)(?:\.[0-9]+)?(?:[eE][+-]?[0-9]+)?\Z")
 _BARE_OK = re.compile(r'[^\s="#,]+\Z')
@@ -140,7 +144,10 @@ def _number(tok: Token, what: str, lineno: int, source: str | None) -> float:
     val = _checked(tok, lineno, source)
     if isinstance(val, bool) or not isinstance(val, int | float):
         raise PlanSyntaxError(
-            f"{what} must be a number, not {str(tok)!r}", source=source, line=lineno, column=tok.column
+            f"{what} must be a number, not {str(tok)!r}",
+            source=source,
+            line=lineno,
+            column=tok.column,
         )
     return val
 
@@ -206,7 +213,10 @@ def parse_listing(
             else:  # area
                 aid = str(_value(args[0]))
                 pts = [
-                    [_number(x, "a coordinate", lineno, source), _number(y, "a coordinate", lineno, source)]
+                    [
+                        _number(x, "a coordinate", lineno, source),
+                        _number(y, "a coordinate", lineno, source),
+                    ]
                     for x, y in args[1:]
                 ]
                 areas.append({"id": aid, "kind": "restricted", "polygon": pts})
@@ -236,7 +246,10 @@ def parse_listing(
             else:
                 if key in pars:
                     raise PlanSyntaxError(
-                        f"parameter {key!r} given twice", source=source, line=lineno, column=key_tok.column
+                        f"parameter {key!r} given twice",
+                        source=source,
+                        line=lineno,
+                        column=key_tok.column,
                     )
                 pars[key] = _checked(val_tok, lineno, source)
                 pos[("params", key)] = (lineno, key_tok.column)
@@ -262,7 +275,7 @@ def parse_listing(
         raise PlanSyntaxError("the listing has no timepoint lines", source=source, line=1, column=1)
     order = list(dict.fromkeys(v["id"] for v in vehicles))
     missions: dict[str, list[Any]] = {}
-    for tp, lineno, act, pos in actions:
+    for _tp, _lineno, act, pos in actions:
         missions.setdefault(act["vehicle"], []).append((act, pos))
     positions: dict[tuple[str | int, ...], tuple[int, int]] = {}
     data["vehicles"] = vehicles
@@ -320,7 +333,7 @@ def schedule(plan: Plan) -> dict[str, int]:
     With a cycle of conditions (a deadlock) the conditions are left out of the schedule.
     """
     tp: dict[str, int] = {}
-    for rounds in range(len(plan.commands) + 1):
+    for _round in range(len(plan.commands) + 1):
         changed = False
         for m in plan.missions:
             prev = -1

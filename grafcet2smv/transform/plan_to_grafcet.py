@@ -110,7 +110,9 @@ def describe(cmd: Command) -> str:
 def plan_to_grafcet(plan: Plan) -> PlanGrafcet:
     """Return the GRAFCET of ``plan`` with its trace map."""
     order = {cid: k for k, cid in enumerate(plan.commands)}
-    awaited = sorted({d for c in plan.commands.values() for d in c.conditions}, key=order.__getitem__)
+    awaited = sorted(
+        {d for c in plan.commands.values() for d in c.conditions}, key=order.__getitem__
+    )
     width = len(str(max(len(m.commands) for m in plan.missions)))
     steps: list[Step] = []
     transitions: list[Transition] = []
@@ -154,7 +156,13 @@ def plan_to_grafcet(plan: Plan) -> PlanGrafcet:
             actions.append(ContinuousAction(s, out, TRUE, label=text))
             if cmd.id in cond_var:
                 actions.append(
-                    StoredAction(s, cond_var[cmd.id], Const(True), "deactivation", label=f"{cond_var[cmd.id]} := 1")
+                    StoredAction(
+                        s,
+                        cond_var[cmd.id],
+                        Const(True),
+                        "deactivation",
+                        label=f"{cond_var[cmd.id]} := 1",
+                    )
                 )
         mission_steps[veh] = tuple(names)
         cmds = mission.commands
@@ -166,17 +174,27 @@ def plan_to_grafcet(plan: Plan) -> PlanGrafcet:
             parts += [Var(cond_var[d]) for d in conds]
             post = (names[k + 1],) if entering else ()
             t = f"t{s}"
-            comment = (
-                f"{veh}: {leaving.id if leaving else 'start'} -> {entering.id if entering else 'end'}"
+            comment = f"{veh}: {leaving.id if leaving else 'start'} -> {entering.id if entering else 'end'}"
+            transitions.append(
+                Transition(t, (s,), post, conj(*parts) if len(parts) > 1 else parts[0], comment)
             )
-            transitions.append(Transition(t, (s,), post, conj(*parts) if len(parts) > 1 else parts[0], comment))
             t_origin[t] = TransitionOrigin(
-                mi, veh, leaving.id if leaving else None, entering.id if entering else None, tuple(conds)
+                mi,
+                veh,
+                leaving.id if leaving else None,
+                entering.id if entering else None,
+                tuple(conds),
             )
             if not entering:
                 final[veh] = t
     for d in awaited:
-        internals.append(VarDecl(cond_var[d], VarKind.INTERNAL, comment=f"{d} has finished (awaited by {', '.join(waiters[d])})"))
+        internals.append(
+            VarDecl(
+                cond_var[d],
+                VarKind.INTERNAL,
+                comment=f"{d} has finished (awaited by {', '.join(waiters[d])})",
+            )
+        )
         v_origin[cond_var[d]] = VariableOrigin("condition", d, tuple(waiters[d]))
     g = Grafcet(
         name=plan.name or "plan",
