@@ -25,8 +25,8 @@ def _situation(st):  # type: ignore[no-untyped-def]
 
 @pytest.mark.parametrize(
     "options",
-    [{"strategy": "squaring"}, {"reachability": False}, {"traces": False}],
-    ids=["squaring", "all-states", "no-traces"],
+    [{"strategy": "squaring"}, {"restrict": True}, {"reachability": False}, {"traces": False}],
+    ids=["squaring", "restricted-to-reachable", "no-count", "no-traces"],
 )
 def test_options_keep_the_corpus_verdicts(options: dict[str, object]) -> None:
     checker = EmbeddedChecker(**options)  # type: ignore[arg-type]

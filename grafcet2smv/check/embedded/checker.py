@@ -36,12 +36,19 @@ class EmbeddedChecker:
     )
 
     def __init__(
-        self, *, reachability: bool = True, traces: bool = True, strategy: str = "linear"
+        self,
+        *,
+        reachability: bool = True,
+        restrict: bool = False,
+        traces: bool = True,
+        strategy: str = "linear",
     ) -> None:
-        """Options: restrict to reachable states, build traces, transient-evolution strategy."""
+        """Options: count the reachable states, restrict the fixpoints to them (slower on
+        plans, measured), build traces, the transient-evolution strategy."""
         if strategy not in STRATEGIES:
             raise ValueError(f"unknown strategy {strategy!r}; known: {', '.join(STRATEGIES)}")
-        self.reachability = reachability
+        self.reachability = reachability or restrict
+        self.restrict = restrict
         self.traces = traces
         self.strategy = strategy
 
@@ -66,7 +73,8 @@ class EmbeddedChecker:
         try:
             enc = encode(target.grafcet)
             model = build_model(enc, justice, clock, self.strategy)
-            universe = model.reachable() if self.reachability else enc.bdd.true
+            reach = model.reachable() if self.reachability else enc.bdd.true
+            universe = reach if self.restrict else enc.bdd.true
             ev = Evaluator(model, universe)
         except EncodingError as exc:
             return [

@@ -11,7 +11,7 @@ justice constraints on events (edges), spec §5:
 
 and fair = EG_fair true; EX and EU restrict their targets to fair states
 (Clarke, Grumberg, Peled, "Model Checking", §6.5). Every set is kept inside
-the universe (the reachable states when they are computed).
+the universe (the reachable states with ``restrict=True``, else every state).
 """
 
 from __future__ import annotations
