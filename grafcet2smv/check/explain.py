@@ -220,8 +220,6 @@ def render_text(trace: Trace, g: Grafcet, tm: TraceMap | None = None, indent: st
         head += f", then a loop back to state {trace.loop_start}"
     lines = [indent + head]
     for e in events:
-        if e.loop_start:
-            lines.append(indent + "  -- loop starts here --")
         if e.index == 0:
             what = "start"
         elif e.sink:
@@ -245,6 +243,8 @@ def render_text(trace: Trace, g: Grafcet, tm: TraceMap | None = None, indent: st
                 what += f"  [inputs: {', '.join(e.inputs)}]"
         lines.append(f"{indent}{e.index:>3}. {what}")
         lines.append(f"{indent}     now: {' | '.join(e.status)}")
+        if e.loop_start:
+            lines.append(f"{indent}  -- the loop starts in this state --")
         if e.error:
             lines.append(
                 f"{indent}     ERROR ({e.error})"
