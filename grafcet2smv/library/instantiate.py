@@ -12,6 +12,8 @@ Templates may import macros from the library folder, e.g. the Dwyer patterns:
 
 from __future__ import annotations
 
+import re
+
 from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
@@ -107,6 +109,21 @@ def instance_id(pattern_id: str, key: tuple[str, ...]) -> str:
     return f"{pattern_id}[{','.join(key)}]" if key else pattern_id
 
 
+_QUOTED = re.compile(r'"(?:[^"\\]|\\.)*"', re.S)
+
+
+def squash(text: str) -> str:
+    """Return ``text`` on one line: runs of white space become one space, except inside
+    quoted atom arguments (an id may hold any character, line separators included)."""
+    out, pos = [], 0
+    for m in _QUOTED.finditer(text):
+        out.append(re.sub(r"\s+", " ", text[pos : m.start()]))
+        out.append(m.group(0))
+        pos = m.end()
+    out.append(re.sub(r"\s+", " ", text[pos:]))
+    return "".join(out).strip()
+
+
 def render(
     env: SandboxedEnvironment,
     lp: LoadedPattern,
@@ -125,7 +142,7 @@ def render(
             tpl = env.from_string(template)
             if compiled is not None:
                 compiled[template] = tpl
-        return " ".join(tpl.render(**ctx).split())
+        return squash(tpl.render(**ctx))
     except TemplateError as exc:
         line = lp.line_of([field])
         raise InputError(

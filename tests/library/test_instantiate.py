@@ -99,3 +99,23 @@ def test_own_library_imports_the_shipped_dwyer_macros_and_file_examples(tmp_path
     ]
     (outcome,) = run_examples(lib)
     assert outcome.passed, outcome.detail
+
+
+def test_white_space_inside_quoted_ids_survives_rendering(tmp_path) -> None:
+    import json
+    from pathlib import Path
+
+    from grafcet2smv.library.instantiate import squash
+    from grafcet2smv.verify import VerifyOptions, verify_plan
+
+    assert squash('AG !(active("a\u2028 b")\n   &  x)  ') == 'AG !(active("a\u2028 b") & x)'
+    root = Path(__file__).resolve().parents[2]
+    plan = json.loads((root / "examples" / "package_handover.json").read_text())
+    odd = "ugv\u2028drop\x85 x"  # line separators are ordinary characters of an id
+    plan["missions"][0]["commands"][4]["id"] = odd
+    plan["missions"][1]["commands"][0]["conditions"] = [odd]
+    path = tmp_path / "odd_ids.json"
+    path.write_text(json.dumps(plan))
+    rep = verify_plan(path, VerifyOptions())
+    reach = next(o for o in rep.outcomes if o.rule == "condition-reachable")
+    assert reach.status.value == "HOLDS" and odd in reach.formula
