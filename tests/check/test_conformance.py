@@ -18,10 +18,7 @@ ALWAYS = ("embedded", "explicit")
 def _backend_or_skip(name: str):  # type: ignore[no-untyped-def]
     if name in ALWAYS:
         return get_checker(name)
-    try:
-        checker = get_checker(name)
-    except ImportError as exc:  # the module of an external backend is not written yet
-        pytest.skip(f"SKIPPED LOUDLY: backend {name!r} has no module yet ({exc})")
+    checker = get_checker(name)  # an import error of a backend module is a failure, not a skip
     av = checker.available()
     if not av.found:
         pytest.skip(f"SKIPPED LOUDLY: backend {name!r} is not installed here: {av.message}")
