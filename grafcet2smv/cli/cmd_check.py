@@ -123,8 +123,26 @@ def check(
             "--cross-check", help="Also run these backends (comma-separated) and compare."
         ),
     ] = None,
+    nusmv: Annotated[
+        Path | None,
+        typer.Option("--nusmv", help="The NuSMV binary (else $GRAFCET2SMV_NUSMV, PATH)."),
+    ] = None,
+    nuxmv: Annotated[
+        Path | None,
+        typer.Option("--nuxmv", help="The nuXmv binary (else $GRAFCET2SMV_NUXMV, PATH)."),
+    ] = None,
+    its: Annotated[
+        Path | None,
+        typer.Option(
+            "--its",
+            help="ITS-Tools: its-reach/its-ctl or their folder (else $GRAFCET2SMV_ITS, PATH).",
+        ),
+    ] = None,
 ) -> None:
     """Check CTL formulas; exit 0 all hold, 1 one is violated, 3 inconclusive or disagreement."""
+    from .common import use_binaries
+
+    use_binaries(nusmv, nuxmv, its)
     import importlib.util
 
     from ..check.base import (

@@ -39,7 +39,9 @@ def _progress() -> tuple[AbstractContextManager[Any], Any]:
 
 def verify(
     plans: list[str] = typer.Argument(
-        ..., metavar="PLAN...", help="Mission plans (JSON or timepoint listing)."
+        ...,
+        metavar="PLAN...",
+        help="Mission plans (JSON or timepoint listing): files, folders or glob patterns.",
     ),
     prop: list[str] = typer.Option(
         [],
@@ -104,6 +106,17 @@ def verify(
         metavar="K/N",
         help="Verify only shard K of N (deterministic split, for CI matrices).",
     ),
+    nusmv: Path = typer.Option(
+        None, "--nusmv", help="The NuSMV binary (else $GRAFCET2SMV_NUSMV, PATH)."
+    ),
+    nuxmv: Path = typer.Option(
+        None, "--nuxmv", help="The nuXmv binary (else $GRAFCET2SMV_NUXMV, PATH)."
+    ),
+    its: Path = typer.Option(
+        None,
+        "--its",
+        help="ITS-Tools: its-reach/its-ctl or their folder (else $GRAFCET2SMV_ITS, PATH).",
+    ),
 ) -> None:
     """Verify plans against the property library (exit 0 hold, 1 violated, 2 input, 3 unknown)."""
     from ..check.base import ASSUMPTIONS
@@ -111,6 +124,9 @@ def verify(
     from ..report import FORMATS
     from ..verify import VerifyOptions, exit_code
     from ..verify.model import ENGINES
+    from .common import use_binaries
+
+    use_binaries(nusmv, nuxmv, its)
 
     if fmt not in FORMATS:
         raise InputError(f"--format must be one of {', '.join(FORMAT_NAMES)}, not {fmt!r}")

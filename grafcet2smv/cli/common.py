@@ -57,3 +57,28 @@ def write_output(text: str, output: Path | None) -> None:
         output.write_text(text, encoding="utf-8")
     except OSError as exc:
         raise InputError(f"cannot write: {exc.strerror}", source=str(output)) from None
+
+
+BINARY_ENV = {
+    "nusmv": "GRAFCET2SMV_NUSMV",
+    "nuxmv": "GRAFCET2SMV_NUXMV",
+    "its": "GRAFCET2SMV_ITS",
+}
+
+
+def use_binaries(
+    nusmv: Path | None = None, nuxmv: Path | None = None, its: Path | None = None
+) -> None:
+    """Point the external backends at binaries given on the command line.
+
+    The paths go into the backends' environment variables, so worker processes
+    that verify plans in parallel see them too.
+    """
+    import os
+
+    for name, path in (("nusmv", nusmv), ("nuxmv", nuxmv), ("its", its)):
+        if path is None:
+            continue
+        if not path.exists():
+            raise InputError(f"--{name}: no such file or folder", source=str(path))
+        os.environ[BINARY_ENV[name]] = str(path.resolve())
