@@ -13,7 +13,6 @@ Templates may import macros from the library folder, e.g. the Dwyer patterns:
 from __future__ import annotations
 
 import re
-
 from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
