@@ -334,14 +334,20 @@ def to_trace(trace: SmvTrace, backmap: Mapping[str, ElementLike], kind: str) -> 
 # ---------------------------------------------------------------- interpretation
 
 
+DEFAULT_OPTIONS = ("-dynamic",)
+"""Dynamic BDD variable reordering: the export declares a good static order, but
+plans grow, and with the order of the file alone NuSMV 2.6 needed minutes where
+reordering keeps it well under a second on the examples."""
+
+
 def command_line(binary: str, model_file: str, extra: Sequence[str] = ()) -> list[str]:
-    """Return the batch-mode command line: the binary, extra options, then the model file.
+    """Return the batch-mode command line: the binary, options, then the model file.
 
     nuXmv's batch mode checks a finite-state model's CTLSPECs on BDDs like
     NuSMV (``-int``/msat engines are for infinite domains), so both take the
     same command line.
     """
-    return [binary, *extra, model_file]
+    return [binary, *DEFAULT_OPTIONS, *extra, model_file]
 
 
 def interpret(
