@@ -19,12 +19,14 @@ the model can produce them:
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import networkx as nx
 
 from ..errors import ExportError
 from ..grafcet.expr import Expr, edge_inputs
+from ..grafcet.expr import variables as expr_variables
 from ..grafcet.model import Grafcet
 from .base import Element
 from .names import Namer
@@ -162,3 +164,48 @@ def step_changes(g: Grafcet) -> list[StepChange]:
 def output_definition(g: Grafcet, output: str) -> list[tuple[str, Expr]]:
     """Return the (step, condition) pairs of the continuous actions writing ``output``."""
     return [(a.step, a.condition) for a in g.continuous_actions if a.output == output]
+
+
+def declaration_order(
+    g: Grafcet,
+    n: ModelNames,
+    idents: Sequence[str],
+    *,
+    head: Sequence[str] = (),
+    transition_ident: Mapping[str, str] | None = None,
+) -> list[str]:
+    """Return ``idents`` in a decision-diagram-friendly order.
+
+    NuSMV orders its BDD variables, and libITS its DDD variables, as they are
+    declared. Flags that every next-state function reads come first (``head``),
+    then each step followed by what its outgoing transitions read (inputs, their
+    previous values, the transition's own flag) and what its actions write
+    (internal variables, their copies), so each mission's variables stay together;
+    then whatever is left, in the given order.
+    """
+    present = set(idents)
+    order = [i for i in head if i in present]
+    placed = set(order)
+
+    def put(ident: str | None) -> None:
+        if ident is not None and ident in present and ident not in placed:
+            order.append(ident)
+            placed.add(ident)
+
+    for st in g.steps:
+        put(n.step[st.name])
+        put(n.bstep.get(st.name))
+        for t in g.downstream(st.name):
+            if transition_ident is not None:
+                put(transition_ident.get(t.name))
+            for name in sorted(expr_variables(t.receptivity)):
+                put(n.input.get(name))
+                put(n.prev.get(name))
+        for a in g.actions_of(st.name):
+            name = getattr(a, "variable", None)
+            if name is not None:
+                put(n.internal.get(name))
+                put(n.bvar.get(name))
+    for ident in idents:
+        put(ident)
+    return order

@@ -39,7 +39,15 @@ from ..grafcet.expr import (
 )
 from ..grafcet.model import Grafcet, VarKind
 from .base import Element, Export, ExportedProperty
-from .encoding import Analysis, ModelNames, analyse, model_names, output_definition, step_changes
+from .encoding import (
+    Analysis,
+    ModelNames,
+    analyse,
+    declaration_order,
+    model_names,
+    output_definition,
+    step_changes,
+)
 from .names import comment, mangle
 from .relativise import invariant_body, needs_fairness, reachable_body, relativise
 from .smv import step_comment
@@ -225,6 +233,11 @@ def _model(target: Target, an: Analysis, n: ModelNames) -> dict[str, object]:
         variables.append(("aux_cnt", 0, f"micro-steps of this event (unstable at {an.bound})"))
     for t in g.transitions:
         variables.append((T[t.name], 0, comment(f"1 while transition {t.name} fires")))
+    by_ident = {v[0]: v for v in variables}
+    order = declaration_order(
+        g, n, list(by_ident), head=("aux_st", "aux_err", "aux_cnt"), transition_ident=T
+    )
+    variables = [by_ident[i] for i in order]
     guards = {
         t.name: "("
         + " && ".join(

@@ -34,10 +34,17 @@ from ..grafcet.expr import (
     Sub,
     Var,
 )
-from ..grafcet.expr import variables as variables_of
 from ..grafcet.model import Grafcet, VarKind
 from .base import Element, Export, ExportedProperty
-from .encoding import Analysis, ModelNames, analyse, model_names, output_definition, step_changes
+from .encoding import (
+    Analysis,
+    ModelNames,
+    analyse,
+    declaration_order,
+    model_names,
+    output_definition,
+    step_changes,
+)
 from .names import comment
 from .relativise import invariant_body, relativise
 from .templating import render
@@ -181,7 +188,11 @@ def _model(
         )
         inits.append(("aux_cnt", "0"))
 
-    variables = _interleaved(g, n, variables)
+    by_ident = {v[0]: v for v in variables}
+    order = declaration_order(
+        g, n, list(by_ident), head=("aux_init", "aux_ev", "aux_err", "aux_cnt")
+    )
+    variables = [by_ident[i] for i in order]
 
     for t in g.transitions:
         rec = [] if t.receptivity == Const(True) else [ex(t.receptivity)]
@@ -395,36 +406,3 @@ def export_smv(
     )
     text = render("smv/model.smv.j2", context, templates)
     return Export(text, {}, dict(n.namer.backmap), tuple(props))
-
-
-def _interleaved(
-    g: Grafcet, n: ModelNames, variables: list[tuple[str, str, str]]
-) -> list[tuple[str, str, str]]:
-    """Return the VAR declarations in a BDD-friendly order (NuSMV orders its BDD variables
-    as they are declared): the aux flags every next-state function reads first, then each
-    step followed by the inputs its outgoing transitions read and the internal variables
-    its actions write, so that each mission's variables stay together."""
-    by_ident = {v[0]: v for v in variables}
-    order: list[str] = [i for i in ("aux_init", "aux_ev", "aux_err", "aux_cnt") if i in by_ident]
-    placed = set(order)
-
-    def put(ident: str | None) -> None:
-        if ident is not None and ident in by_ident and ident not in placed:
-            order.append(ident)
-            placed.add(ident)
-
-    for st in g.steps:
-        put(n.step[st.name])
-        put(n.bstep.get(st.name))
-        for t in g.downstream(st.name):
-            for name in sorted(variables_of(t.receptivity)):
-                put(n.input.get(name))
-                put(n.prev.get(name))
-        for a in g.actions_of(st.name):
-            name = getattr(a, "variable", None)
-            if name is not None:
-                put(n.internal.get(name))
-                put(n.bvar.get(name))
-    for v in variables:
-        put(v[0])
-    return [by_ident[i] for i in order]
