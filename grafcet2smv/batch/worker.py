@@ -10,6 +10,7 @@ for bad input. Anything else on stdout, or none, is a crashed worker.
 from __future__ import annotations
 
 import json
+import signal
 import sys
 from dataclasses import asdict
 from typing import Any
@@ -23,7 +24,14 @@ def job(plan: str, options: VerifyOptions) -> str:
     return json.dumps({"plan": plan, "options": asdict(options)})
 
 
+def _stop(signum: int, frame: object) -> None:
+    """Turn the batch's SIGTERM into an exception, so that the runner kills the
+    model checker this worker started (it runs in a session of its own)."""
+    raise SystemExit(128 + signum)
+
+
 def main() -> int:
+    signal.signal(signal.SIGTERM, _stop)
     data: dict[str, Any] = json.loads(sys.stdin.read())
     opts = data["options"]
     opts["properties"] = tuple(opts.get("properties", ()))

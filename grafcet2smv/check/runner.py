@@ -150,6 +150,11 @@ def run(
         except subprocess.TimeoutExpired:
             timed_out = True
             _kill_group(proc)
+        except BaseException:
+            # interrupted while waiting (Ctrl-C, or a batch worker told to stop with SIGTERM):
+            # the child's group is in its own session and would outlive us
+            _kill_group(proc)
+            raise
         else:
             try:  # the leader exited; leave no stray children of its group behind
                 os.killpg(proc.pid, signal.SIGKILL)

@@ -1,4 +1,5 @@
 import json
+import os
 import stat
 import sys
 import time
@@ -104,6 +105,8 @@ def test_a_hanging_worker_is_killed_and_only_its_plan_times_out(tmp_path, monkey
     fake.write_text(f"#!{sys.executable}\n" + (DATA / "fake_nusmv_marker.py").read_text())
     fake.chmod(fake.stat().st_mode | stat.S_IEXEC)
     monkeypatch.setenv("GRAFCET2SMV_NUSMV", str(fake))
+    pids = tmp_path / "pids"
+    monkeypatch.setenv("FAKE_NUSMV_PIDS", str(pids))
     d = tmp_path / "plans"
     d.mkdir()
     (d / "calm.json").write_text(json.dumps(_plan(["a0", "a1", "a2", "b0", "b1", "b2"])))
@@ -119,3 +122,21 @@ def test_a_hanging_worker_is_killed_and_only_its_plan_times_out(tmp_path, monkey
     assert "killed" in by["stuck.json"].outcomes[0].result.message
     assert Status.TIMEOUT not in {o.status for o in by["calm.json"].outcomes}
     assert res.exit_code == 3
+    # the worker's model checker (its own session) and its child went down with the worker
+    hung = [int(p) for p in pids.read_text().split()]
+    deadline = time.monotonic() + 10
+    while any(_alive(p) for p in hung) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert not any(_alive(p) for p in hung)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except OSError:
+        return False
+    return state != "Z"

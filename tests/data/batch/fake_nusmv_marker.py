@@ -9,7 +9,10 @@ from pathlib import Path
 
 model = Path(sys.argv[-1])
 if model.exists() and "HANG_HERE" in model.read_text(errors="replace"):
-    subprocess.Popen([sys.executable, "-c", "import time; time.sleep(300)"])
+    child = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(300)"])
+    pids = os.environ.get("FAKE_NUSMV_PIDS")
+    if pids:  # the test checks that nothing is left running after the kill
+        Path(pids).write_text(f"{os.getpid()} {child.pid}")
     time.sleep(300)
     sys.exit(0)
 fake = Path(__file__).resolve().parents[1] / "backends" / "fake_nusmv.py"
