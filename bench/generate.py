@@ -68,13 +68,38 @@ def generate(n: int, m: int, links: int = 1) -> dict[str, object]:
     }
 
 
+def pipeline(n: int, m: int, every: int = 3) -> dict[str, object]:
+    """Return the pipeline shape: command i of vehicle j waits for command i of vehicle j-1.
+
+    The links are at every ``every``-th command (i = every-1, 2*every-1, ...), so an N×M
+    pipeline has (N-1)·⌊M/every⌋ handovers: the hard shape for symbolic checkers.
+    """
+    data = generate(n, m, links=0)
+    missions = data["missions"]
+    assert isinstance(missions, list)
+    for k in range(1, n):
+        cmds, prev = missions[k]["commands"], missions[k - 1]["commands"]
+        for i in range(every - 1, m, every):
+            cmds[i]["conditions"] = [prev[i]["id"]]
+    data["name"] = f"pipeline-{n}x{m}"
+    return data
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("vehicles", type=int)
     ap.add_argument("commands", type=int)
     ap.add_argument("--links", type=int, default=1, help="chained conditions per mission")
+    ap.add_argument(
+        "--pipeline", action="store_true", help="the pipeline shape (a handover every 3rd command)"
+    )
     args = ap.parse_args(argv)
-    json.dump(generate(args.vehicles, args.commands, args.links), sys.stdout, indent=1)
+    data = (
+        pipeline(args.vehicles, args.commands)
+        if args.pipeline
+        else generate(args.vehicles, args.commands, args.links)
+    )
+    json.dump(data, sys.stdout, indent=1)
     sys.stdout.write("\n")
     return 0
 
