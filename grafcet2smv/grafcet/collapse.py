@@ -176,12 +176,16 @@ def collapse(g: Grafcet) -> Collapsed:
     for a in g.stored_actions:
         decl = kinds[a.variable]
         if a.when != "deactivation" or a.value != Const(True) or not decl.is_bool:
-            raise NotCollapsible(f"the stored action on {a.variable} at step {a.step} is not v := 1 on deactivation")
+            raise NotCollapsible(
+                f"the stored action on {a.variable} at step {a.step} is not v := 1 on deactivation"
+            )
         if a.step in out:
             writers.setdefault(a.variable, []).append(out[a.step])
-    for a in g.continuous_actions:
-        if any(kinds[v].kind == VarKind.INPUT for v in variables(a.condition)):
-            raise NotCollapsible(f"the condition of output {a.output} at step {a.step} reads an input")
+    for c in g.continuous_actions:
+        if any(kinds[v].kind == VarKind.INPUT for v in variables(c.condition)):
+            raise NotCollapsible(
+                f"the condition of output {c.output} at step {c.step} reads an input"
+            )
     if not nx.is_directed_acyclic_graph(g.graph):
         raise NotCollapsible("the step graph has a cycle")
     chains: list[Chain] = []
@@ -206,8 +210,7 @@ def collapse(g: Grafcet) -> Collapsed:
         if s.name not in chain_of:
             raise NotCollapsible(f"step {s.name} is on no chain from an initial step")
     rules = {
-        n: Rule(r.transition, r.step, into.get(r.step), r.input, r.waits)
-        for n, r in rules.items()
+        n: Rule(r.transition, r.step, into.get(r.step), r.input, r.waits) for n, r in rules.items()
     }
     ce = Collapsed(
         g,
@@ -286,7 +289,5 @@ def end_situation(
         o = ce.out_of(s.name)
         if (s.name in act or any(t.name in f for t in inc)) and (o is None or o not in f):
             new.add(s.name)
-    vals = {
-        v: bool(values[v]) or any(w in f for w in ce.writers.get(v, ())) for v in values
-    }
+    vals = {v: bool(values[v]) or any(w in f for w in ce.writers.get(v, ())) for v in values}
     return frozenset(new), vals

@@ -148,7 +148,7 @@ def test_memory_error_is_memout(monkeypatch: pytest.MonkeyPatch) -> None:
     def boom(*args: object, **kwargs: object) -> None:
         raise MemoryError
 
-    monkeypatch.setattr(mod, "build_model", boom)
+    monkeypatch.setattr(mod, "_model", boom)  # whichever model the GRAFCET gets
     t = target("mini_handover.json")
     (r,) = EmbeddedChecker().check(t, [_q(t, "AG !error")])
     assert r.status is Status.MEMOUT and r.trace is None

@@ -3,9 +3,17 @@ import json
 import pytest
 
 from grafcet2smv.errors import ModelError
+from grafcet2smv.grafcet.expr import TRUE, StepVar, Var
 from grafcet2smv.grafcet.io import grafcet_from_json, grafcet_to_json
-from grafcet2smv.grafcet.model import Grafcet, Step, Transition, VarDecl, VarKind, StoredAction, ContinuousAction
-from grafcet2smv.grafcet.expr import Var, TRUE, StepVar
+from grafcet2smv.grafcet.model import (
+    ContinuousAction,
+    Grafcet,
+    Step,
+    StoredAction,
+    Transition,
+    VarDecl,
+    VarKind,
+)
 from grafcet2smv.grafcet.validate import validate
 
 SYNC = {

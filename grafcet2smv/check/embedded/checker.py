@@ -6,7 +6,16 @@ import time
 from collections.abc import Sequence
 
 from ...ctl import syntax as s
-from ..base import COMMANDS_FINISH, Availability, Capability, Query, Target, justice_for
+from ...grafcet.collapse import collapsible
+from ..base import (
+    COMMANDS_FINISH,
+    Availability,
+    Capability,
+    Justice,
+    Query,
+    Target,
+    justice_for,
+)
 from ..verdict import Result, Status, Trace
 from .bdd import BACKEND
 from .clock import Clock, Timeout
@@ -14,6 +23,7 @@ from .encoding import Encoding, EncodingError, encode
 from .event import STRATEGIES
 from .fixpoint import Evaluator
 from .model import SymbolicModel, build_model
+from .relational import NotRelational, RelationalModel, build_relational
 from .witness import Path, Witnesses
 
 NAME = "embedded"
@@ -41,7 +51,7 @@ class EmbeddedChecker:
         reachability: bool = True,
         restrict: bool = False,
         traces: bool = True,
-        strategy: str = "linear",
+        strategy: str = "collapsed",
     ) -> None:
         """Options: count the reachable states, restrict the fixpoints to them (slower on
         plans, measured), build traces, the transient-evolution strategy."""
@@ -68,11 +78,12 @@ class EmbeddedChecker:
         clock = Clock(timeout)
         justice = justice_for(target, assumption)
         results: list[Result] = []
-        model: SymbolicModel | None = None
+        model: SymbolicModel | RelationalModel | None = None
         ev: Evaluator | None = None
         try:
-            enc = encode(target.grafcet)
-            model = build_model(enc, justice, clock, self.strategy)
+            ce = collapsible(target.grafcet) if self.strategy == "collapsed" else None
+            enc = encode(target.grafcet, collapsed=ce)
+            model = _model(enc, justice, clock, self.strategy)
             reach = model.reachable() if self.reachability else enc.bdd.true
             universe = reach if self.restrict else enc.bdd.true
             ev = Evaluator(model, universe)
@@ -171,6 +182,18 @@ class EmbeddedChecker:
             time_s=time.monotonic() - (t0 if t0 is not None else clock.start),
             message=message,
         )
+
+
+def _model(
+    enc: Encoding, justice: Sequence[Justice], clock: Clock, strategy: str
+) -> SymbolicModel | RelationalModel:
+    """Return the relational model where the GRAFCET and the justice allow it, else F*."""
+    if enc.collapsed is not None:
+        try:
+            return build_relational(enc, justice, clock)
+        except NotRelational:
+            pass
+    return build_model(enc, justice, clock, strategy)
 
 
 def _assignment(enc: Encoding) -> dict[str, bool]:

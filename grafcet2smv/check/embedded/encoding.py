@@ -16,6 +16,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from functools import cached_property
 
+from ...grafcet.collapse import Collapsed
 from ...grafcet.expr import (
     Add,
     And,
@@ -61,15 +62,40 @@ class Encoding:
     state_bits: tuple[str, ...]
     input_bits: tuple[str, ...]
     primed: dict[str, str] = field(default_factory=dict)
+    # positional encoding of chains (grafcet.collapse): step -> (its chain's bits MSB first, code)
+    positions: dict[str, tuple[tuple[str, ...], int]] = field(default_factory=dict)
+    collapsed: Collapsed | None = None
 
     def var(self, bit: str) -> Node:
         return self.bdd.var(bit)
+
+    def code(self, bits: tuple[str, ...], k: int) -> dict[str, bool]:
+        """Return the assignment of a chain's position bits (MSB first) to position ``k``."""
+        n = len(bits)
+        return {b: bool((k >> (n - 1 - j)) & 1) for j, b in enumerate(bits)}
+
+    def active(self, step: str) -> Node:
+        """Return X_step as a function of the state bits."""
+        pos = self.positions.get(step)
+        if pos is None:
+            return self.var(self.steps[step])
+        bits, k = pos
+        return self.bdd.cube(self.code(bits, k)) if bits else self.bdd.true
 
     @cached_property
     def situation_bits(self) -> tuple[str, ...]:
         """Return the bits a micro-step changes: steps and internal variables."""
         ints = [b for _, _, bits in self.ints.values() for b in bits]
-        return (*self.steps.values(), *self.bools.values(), *ints)
+        chains = [b for bits in self.chain_bits for b in bits]
+        return (*self.steps.values(), *chains, *self.bools.values(), *ints)
+
+    @cached_property
+    def chain_bits(self) -> tuple[tuple[str, ...], ...]:
+        """Return the position bits of each chain (positional encoding), in chain order."""
+        seen: dict[tuple[str, ...], None] = {}
+        for bits, _ in self.positions.values():
+            seen.setdefault(bits, None)
+        return tuple(seen)
 
     @cached_property
     def error(self) -> Node:
@@ -80,9 +106,7 @@ class Encoding:
         """Return each output as a function of the state (its continuous actions)."""
         out = {v.name: self.bdd.false for v in self.grafcet.outputs}
         for a in self.grafcet.continuous_actions:
-            out[a.output] = out[a.output] | (
-                self.var(self.steps[a.step]) & self.bool_of(a.condition)
-            )
+            out[a.output] = out[a.output] | (self.active(a.step) & self.bool_of(a.condition))
         return out
 
     @cached_property
@@ -92,6 +116,9 @@ class Encoding:
         assignment: dict[str, bool] = {b: False for b in self.state_bits}
         for s, bit in self.steps.items():
             assignment[bit] = s in g.initial_steps
+        for s in g.initial_steps:
+            if s in self.positions:
+                assignment.update(self.code(*self.positions[s]))
         for v in g.internals:
             if v.name in self.bools:
                 assignment[self.bools[v.name]] = bool(v.init)
@@ -120,7 +147,7 @@ class Encoding:
         if isinstance(e, Const):
             return bdd.true if e.value else bdd.false
         if isinstance(e, StepVar):
-            return self.var(self.steps[e.step])
+            return self.active(e.step)
         if isinstance(e, Var):
             if e.name in self.inputs:
                 return self.var(self.inputs[e.name])
@@ -186,7 +213,11 @@ class Encoding:
     ) -> TraceState:
         """Return the trace state of an assignment of the state bits (and of the event's inputs)."""
         g = self.grafcet
-        active = frozenset(s for s, b in self.steps.items() if assignment.get(b, False))
+        active = frozenset(s for s, b in self.steps.items() if assignment.get(b, False)) | {
+            s
+            for s, (bits, k) in self.positions.items()
+            if all(assignment.get(b, False) == v for b, v in self.code(bits, k).items())
+        }
         values: list[tuple[str, bool | int]] = []
         for v in g.internals:
             if v.name in self.bools:
@@ -254,9 +285,21 @@ def _order(g: Grafcet) -> list[tuple[str, str]]:
     return order
 
 
-def encode(g: Grafcet, bdd: Manager | None = None) -> Encoding:
-    """Return the encoding of ``g`` with its BDD variables declared in a good order."""
+def encode(g: Grafcet, bdd: Manager | None = None, collapsed: Collapsed | None = None) -> Encoding:
+    """Return the encoding of ``g`` with its BDD variables declared in a good order.
+
+    With ``collapsed`` (``g`` is in the class of grafcet.collapse), each chain of
+    steps is one binary-coded position instead of one bit per step: only the
+    situations with one token per chain exist, which are all a collapsed event reaches.
+    """
     bdd = bdd if bdd is not None else new_manager()
+    positions: dict[str, tuple[tuple[str, ...], int]] = {}
+    if collapsed is not None:
+        for ci, ch in enumerate(collapsed.chains):
+            width = max(0, (ch.positions - 1).bit_length())
+            bits = tuple(f"C{ci}.{j}" for j in range(width))
+            for k, st in enumerate(ch.steps):
+                positions[st] = (bits, k)
     steps: dict[str, str] = {}
     bools: dict[str, str] = {}
     ints: dict[str, tuple[int, int, tuple[str, ...]]] = {}
@@ -265,7 +308,11 @@ def encode(g: Grafcet, bdd: Manager | None = None) -> Encoding:
     state_bits: list[str] = [ERR_CONFLICT, ERR_RANGE, ERR_UNSTABLE]
     declared: list[str] = []
     for kind, name in _order(g):
-        if kind == "step":
+        if kind == "step" and name in positions:
+            bits, k = positions[name]
+            if k == 0:
+                state_bits.extend(bits)
+        elif kind == "step":
             steps[name] = f"X.{name}"
             state_bits.append(steps[name])
         elif kind == "internal":
@@ -290,6 +337,9 @@ def encode(g: Grafcet, bdd: Manager | None = None) -> Encoding:
     # declaration order: state bits interleaved with their primed copies, inputs where placed
     primed = {b: b + "'" for b in state_bits}
     by_kind = {("step", n): [steps[n]] for n in steps}
+    by_kind.update(
+        {("step", n): list(bits) if k == 0 else [] for n, (bits, k) in positions.items()}
+    )
     by_kind.update({("internal", n): [bools[n]] for n in bools})
     by_kind.update({("internal", n): list(ints[n][2]) for n in ints})
     by_kind.update({("input", n): [inputs[n]] for n in inputs})
@@ -313,4 +363,6 @@ def encode(g: Grafcet, bdd: Manager | None = None) -> Encoding:
         state_bits=tuple(state_bits),
         input_bits=tuple(inputs.values()),
         primed=primed,
+        positions=positions,
+        collapsed=collapsed,
     )

@@ -139,7 +139,9 @@ class Evolution:
     iterations: int
 
 
-STRATEGIES = ("linear", "squaring")
+# "collapsed": one closed-form event for the GRAFCETs of grafcet.collapse (every plan), else
+# "linear"; "linear"/"squaring": the iterated micro-step (any GRAFCET).
+STRATEGIES = ("collapsed", "linear", "squaring")
 
 
 def evolve(enc: Encoding, f: MicroStep, clock: Clock, strategy: str = "linear") -> Evolution:

@@ -21,13 +21,14 @@ from dataclasses import dataclass, field
 from ...ctl import syntax as s
 from .bdd import Node
 from .model import SymbolicModel
+from .relational import RelationalModel
 
 
 @dataclass
 class Evaluator:
     """Sat sets of subformulas in one model, memoised, with the fair states."""
 
-    model: SymbolicModel
+    model: SymbolicModel | RelationalModel
     universe: Node
     memo: dict[s.Formula, Node] = field(default_factory=dict)
     _fair: Node | None = None
@@ -71,6 +72,9 @@ class Evaluator:
         Z(F*) is recomputed only when Z has changed, and E[Z U T] is skipped when T = Z.
         """
         m = self.model
+        resting = getattr(m, "resting", None)
+        if resting is not None:  # monotone structure: every path ends in a repeated state
+            return self.eu(p, p & self.universe & resting, fair=False)
         Z = p & self.universe
         while True:
             m.clock.tick()

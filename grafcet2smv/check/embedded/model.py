@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 from ..base import Justice
 from .bdd import Node, and_exists
 from .clock import Clock
+from .collapsed import collapsed_function
 from .encoding import Encoding
 from .event import Evolution, Vector, event_function
 
@@ -101,12 +102,15 @@ class SymbolicModel:
 
 
 def build_model(
-    enc: Encoding, justice: Sequence[Justice], clock: Clock, strategy: str = "linear"
+    enc: Encoding, justice: Sequence[Justice], clock: Clock, strategy: str = "collapsed"
 ) -> SymbolicModel:
     """Return the symbolic model of ``enc`` under the justice constraints (spec §5)."""
-    F, evo = event_function(enc, clock, strategy)
+    if enc.collapsed is not None:
+        F, evo = collapsed_function(enc, enc.collapsed, clock)
+    else:
+        F, evo = event_function(enc, clock, "linear" if strategy == "collapsed" else strategy)
     js: list[Node] = []
     for j in justice:
         # J_k(s, i) = ¬X_s ∨ input; vacuously true in an error sink (no further events)
-        js.append(~enc.var(enc.steps[j.step]) | enc.var(enc.inputs[j.input]) | enc.error)
+        js.append(~enc.active(j.step) | enc.var(enc.inputs[j.input]) | enc.error)
     return SymbolicModel(enc, F, evo, js, list(justice), clock)

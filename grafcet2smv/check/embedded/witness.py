@@ -16,6 +16,8 @@ from ...ctl import syntax as s
 from ..explain import existential_form
 from .bdd import Node
 from .fixpoint import Evaluator
+from .model import SymbolicModel
+from .relational import RelationalModel
 
 State = dict[str, bool]
 Step = tuple[dict[str, bool], State]  # (inputs of the event, state it leads to)
@@ -52,12 +54,16 @@ class Witnesses:
         hit = self._cof.get(key)
         if hit is None:
             bdd = self.ev.bdd
-            hit = {v: bdd.let(st, u) for v, u in self.ev.model.F.items()}
+            model = self.ev.model
+            assert isinstance(model, SymbolicModel)
+            hit = {v: bdd.let(st, u) for v, u in model.F.items()}
             self._cof[key] = hit
         return hit
 
     def step_into(self, st: State, target: Node, constraint: Node | None = None) -> Step | None:
         """Return an event from ``st`` into ``target`` (satisfying ``constraint``), if any."""
+        if isinstance(self.ev.model, RelationalModel):  # no event function to cofactor
+            return self.ev.model.step_into(st, target, constraint)
         bdd = self.ev.bdd
         fc = self._after_at(st)
         u = bdd.let(fc, target)

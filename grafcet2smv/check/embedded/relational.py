@@ -1,0 +1,314 @@
+"""Return the Kripke structure of a collapsible GRAFCET as a partitioned relation without inputs.
+
+For the class of grafcet.collapse, an external event from s can end in s'
+exactly when the set F of transitions it fires (read off the chain positions:
+t_k of a chain fires when p ≤ k < p') satisfies the firing rules with every
+input set to "its transition fired" (a command that finished is one whose
+transition fired, and an input that is false only stops its own transition).
+For the transitions outside circular waits the rules have a single solution,
+so the condition is local to each transition:
+
+- a fired transition's internal variables hold at the end (v' for each v it waits for);
+- a transition without input (forced) whose step holds the token at the end
+  is not enabled at the end;
+- v' = v ∨ (some writer of v fired); positions never go back.
+
+Transitions of a circular wait must be the least solution of their rules,
+computed by iteration inside the relation. The inputs are thus quantified
+away once and for all, and the relation is a conjunction of small parts, one
+per transition and variable, for the relational product with early
+quantification (Burch, Clarke, Long 1991). A trace step gets its inputs back
+as "finished" for each fired transition, which the reference semantics
+replays to the same state (tests). Justice (spec §5) is the state constraint
+of grafcet.collapse: infinitely often, not (X_s and the exit's waits hold).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+from ...grafcet.collapse import Collapsed
+from ..base import Justice
+from .bdd import Node, and_exists
+from .clock import Clock
+from .encoding import Encoding
+from .event import Evolution
+
+
+class NotRelational(ValueError):
+    """The justice constraints do not follow the collapsed class (use the event function)."""
+
+
+@dataclass
+class RelationalModel:
+    """The relation R(s, s') as parts, the state justice constraints, reachable states."""
+
+    enc: Encoding
+    ce: Collapsed
+    parts: list[Node]
+    fired_now: dict[str, Node]  # transition -> fired as a function of (s, s')
+    justice: list[Node]
+    justice_of: list[Justice]
+    clock: Clock
+    evolution: Evolution
+    reach: Node | None = None
+    reach_steps: int = 0
+    _pre_schedule: list[tuple[Node, set[str]]] | None = field(default=None, repr=False)
+    _img_schedule: list[tuple[Node, set[str]]] | None = field(default=None, repr=False)
+    _resting: Node | None = field(default=None, repr=False)
+
+    @property
+    def bdd(self):  # type: ignore[no-untyped-def]
+        return self.enc.bdd
+
+    def _schedule(self, quantify: set[str]) -> list[tuple[Node, set[str]]]:
+        """Return the parts with, for each, the variables last read by it (to quantify there)."""
+        bdd = self.bdd
+        last: dict[str, int] = {}
+        for j, t in enumerate(self.parts):
+            for v in bdd.support(t):
+                if v in quantify:
+                    last[v] = j
+        return [(t, {v for v, j2 in last.items() if j2 == j}) for j, t in enumerate(self.parts)]
+
+    def _product(self, P: Node, schedule: list[tuple[Node, set[str]]], quantify: set[str]) -> Node:
+        bdd = self.bdd
+        used = set().union(*(bdd.support(t) for t, _ in schedule)) if schedule else set()
+        first = (quantify - used) & set(bdd.support(P))
+        if first:
+            P = bdd.exist(first, P)
+        for t, q in schedule:
+            P = and_exists(bdd, P, t, q)
+        return P
+
+    def after(self, Z: Node) -> Node:
+        """Return EX Z (cached by the fixpoints as "Z after the event")."""
+        return self.pre(Z)
+
+    def pre(self, Z: Node) -> Node:
+        """Return the states with an event into Z: ∃s'. R(s, s') ∧ Z(s')."""
+        enc = self.enc
+        primed = set(enc.primed.values())
+        if self._pre_schedule is None:
+            self._pre_schedule = self._schedule(primed)
+        Zp = self.bdd.let(enc.primed, Z)
+        return self._product(Zp, self._pre_schedule, primed)
+
+    def pre_k(self, Z: Node, k: int, after: Node | None = None) -> Node:
+        """Return the states satisfying justice constraint k with an event into Z."""
+        return self.justice[k] & (self.pre(Z) if after is None else after)
+
+    def image(self, S: Node) -> Node:
+        """Return the successors of the states S."""
+        enc = self.enc
+        current = set(enc.state_bits)
+        if self._img_schedule is None:
+            self._img_schedule = self._schedule(current)
+        P = self._product(S, self._img_schedule, current)
+        return self.bdd.let({p: b for b, p in enc.primed.items()}, P)
+
+    def reachable(self) -> Node:
+        """Return the reachable states (least fixpoint of the image from the initial state)."""
+        if self.reach is None:
+            R = frontier = self.enc.initial
+            n = 0
+            while frontier != self.bdd.false:
+                self.clock.tick()
+                new = self.image(frontier)
+                frontier = new & ~R
+                R |= new
+                n += 1
+            self.reach, self.reach_steps = R, n
+        return self.reach
+
+    @property
+    def resting(self) -> Node:
+        """Return the fair resting states: an event may leave them unchanged, and every
+        justice constraint holds in them.
+
+        Positions and internal variables never decrease, so every infinite path ends
+        in one state repeated forever: fair EG p = E[p U (p ∧ resting)] (one least
+        fixpoint instead of Emerson–Lei's nested ones).
+        """
+        if self._resting is None:
+            bdd, enc = self.bdd, self.enc
+            back = {p: b for b, p in enc.primed.items()}
+            u = bdd.true
+            for part in self.parts:
+                u &= bdd.let(back, part)
+            for j in self.justice:
+                u &= j
+            self._resting = u
+        return self._resting
+
+    def count(self, S: Node) -> int:
+        """Return the number of states in S."""
+        return int(self.bdd.count(S, nvars=len(self.enc.state_bits)))
+
+    def step_into(
+        self, st: dict[str, bool], target: Node, constraint: Node | None = None
+    ) -> tuple[dict[str, bool], dict[str, bool]] | None:
+        """Return (inputs, next state) of an event from ``st`` into ``target``, if any.
+
+        Among the possible next states the least advanced is taken (bits false first).
+        """
+        bdd, enc = self.bdd, self.enc
+        if constraint is not None and bdd.let(st, constraint) == bdd.false:
+            return None
+        u = bdd.let(enc.primed, target)
+        for part in self.parts:
+            u &= bdd.let(st, part)
+            if u == bdd.false:
+                return None
+        nxt: dict[str, bool] = {}
+        for b in enc.state_bits:
+            p = enc.primed[b]
+            low = bdd.let({p: False}, u)
+            if low != bdd.false:
+                nxt[b], u = False, low
+            else:
+                nxt[b], u = True, bdd.let({p: True}, u)
+        both = {**st, **{enc.primed[b]: v for b, v in nxt.items()}}
+        inputs = {b: False for b in enc.input_bits}
+        for t, f in self.fired_now.items():
+            r = self.ce.rules[t]
+            if r.input is None:
+                continue
+            if bdd.let(both, f) == bdd.true:
+                inputs[enc.inputs[r.input]] = True
+            elif bdd.let(nxt, enc.active(r.step)) == bdd.true and not all(
+                nxt[enc.bools[v]] for v in r.waits
+            ):
+                # finished but still waiting: harmless, and it shows the path is fair
+                inputs[enc.inputs[r.input]] = True
+        return inputs, nxt
+
+
+def _eq(enc: Encoding, bits: tuple[str, ...], k: int, primed: bool) -> Node:
+    code = enc.code(bits, k)
+    if primed:
+        code = {enc.primed[b]: v for b, v in code.items()}
+    return enc.bdd.cube(code) if code else enc.bdd.true
+
+
+def build_relational(enc: Encoding, justice: Sequence[Justice], clock: Clock) -> RelationalModel:
+    """Return the relational model of ``enc`` (positional, collapsed) under ``justice``."""
+    ce = enc.collapsed
+    if ce is None:
+        raise NotRelational("the encoding is not positional")
+    bdd = enc.bdd
+    js: list[Node] = []
+    for j in justice:
+        out = ce.out_of(j.step)
+        if out is None or ce.rules[out].input != j.input:
+            raise NotRelational(f"justice on {j.step} does not read its exit's input")
+        rest = bdd.true
+        for v in ce.rules[out].waits:
+            rest &= enc.var(enc.bools[v])
+        js.append(~(enc.active(j.step) & rest))
+    fired: dict[str, Node] = {}
+    parts: list[Node] = []
+    for ch in ce.chains:
+        bits, _ = enc.positions[ch.steps[0]]
+        now = [_eq(enc, bits, k, False) for k in range(ch.positions)]
+        nxt = [_eq(enc, bits, k, True) for k in range(ch.positions)]
+        valid = bdd.false
+        mono = bdd.false
+        at_most = bdd.false  # p <= k, accumulated
+        later = [bdd.false] * (ch.positions + 1)  # later[k]: p' > k ... computed below
+        acc = bdd.false
+        for k in reversed(range(ch.positions)):
+            later[k] = acc  # p' > k
+            acc |= nxt[k]
+        for k in range(ch.positions):
+            valid |= now[k]
+            mono |= now[k] & (nxt[k] | later[k])
+        # invalid codes (never reached) keep their bits
+        same = bdd.true
+        for b in bits:
+            same &= bdd.apply("<->", enc.var(b), enc.var(enc.primed[b]))
+        parts.append(mono | (~valid & same))
+        for k, t in enumerate(ch.transitions):
+            at_most |= now[k]
+            fired[t] = at_most & later[k]
+    vnext = {v: enc.var(enc.primed[bit]) for v, bit in enc.bools.items()}
+    for v, bit in enc.bools.items():
+        u = enc.var(bit)
+        for w in ce.writers.get(v, ()):
+            u |= fired[w]
+        parts.append(bdd.apply("<->", vnext[v], u))
+    for comp in ce.order:
+        clock.tick()
+        cyclic = ce.cyclic(comp)
+        for t in comp:
+            r = ce.rules[t]
+            waits = bdd.true
+            for v in r.waits:
+                waits &= vnext[v]
+            parts.append(~fired[t] | waits)
+            if r.input is None:
+                ci, k = ce.chain_of[r.step]
+                bits, _ = enc.positions[r.step]
+                parts.append(~(_eq(enc, bits, k, True) & waits))
+        if cyclic:
+            parts.extend(_least(enc, ce, comp, fired))
+    for b in enc.state_bits:
+        if b not in enc.bools.values() and not any(b in bs for bs in enc.chain_bits):
+            parts.append(bdd.apply("<->", enc.var(b), enc.var(enc.primed[b])))
+    parts = _cluster(bdd, parts)
+    return RelationalModel(
+        enc,
+        ce,
+        parts,
+        fired,
+        js,
+        list(justice),
+        clock,
+        Evolution({}, bdd.false, bdd.false, bdd.false, 1),
+    )
+
+
+def _least(
+    enc: Encoding, ce: Collapsed, comp: tuple[str, ...], fired: dict[str, Node]
+) -> list[Node]:
+    """Return the parts saying that a circular wait's firings are the least solution of its rules."""
+    bdd = enc.bdd
+    members = set(comp)
+    x = {t: bdd.false for t in comp}
+    for _ in range(len(comp) + 1):
+        new: dict[str, Node] = {}
+        for t in comp:
+            r = ce.rules[t]
+            bits, k = enc.positions[r.step]
+            u = _eq(enc, bits, k, False)
+            if r.arrival is not None:
+                u |= x[r.arrival] if r.arrival in members else fired[r.arrival]
+            if r.input is not None:
+                u &= fired[t]
+            for v in r.waits:
+                w = enc.var(enc.bools[v])
+                for writer in ce.writers.get(v, ()):
+                    w |= x[writer] if writer in members else fired[writer]
+                u &= w
+            new[t] = u
+        if all(new[t] == x[t] for t in comp):
+            break
+        x = new
+    return [bdd.apply("<->", fired[t], x[t]) for t in comp]
+
+
+def _cluster(bdd, parts: list[Node], limit: int = 2000) -> list[Node]:  # type: ignore[no-untyped-def]
+    """Return the parts conjoined in order into clusters of at most ``limit`` nodes."""
+    out: list[Node] = []
+    cur = bdd.true
+    for p in parts:
+        both = cur & p
+        if cur != bdd.true and len(both) > limit:
+            out.append(cur)
+            cur = p
+        else:
+            cur = both
+    if cur != bdd.true:
+        out.append(cur)
+    return out
