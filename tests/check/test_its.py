@@ -24,7 +24,7 @@ from grafcet2smv.check.runner import RunResult
 from grafcet2smv.check.verdict import Status
 from grafcet2smv.ctl.parser import parse_ctl
 
-FIXTURES = Path(__file__).resolve().parents[2] / "../shared/fixtures/its-libits-1106fd7"
+FIXTURES = Path(__file__).resolve().parents[1] / "data/fixtures/its-libits-1106fd7"
 
 
 def fixture(name: str) -> str:

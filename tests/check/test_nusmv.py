@@ -1,4 +1,4 @@
-"""The NuSMV adapter on the recorded outputs of NuSMV 2.5.4 (../shared/fixtures/nusmv-2.5.4)."""
+"""The NuSMV adapter on the recorded outputs of NuSMV 2.5.4 (tests/data/fixtures/nusmv-2.5.4)."""
 
 from __future__ import annotations
 
@@ -24,7 +24,7 @@ from grafcet2smv.check.runner import RunResult
 from grafcet2smv.check.verdict import Status
 from grafcet2smv.ctl.parser import parse_ctl
 
-FIXTURES = Path(__file__).resolve().parents[2] / "../shared/fixtures/nusmv-2.5.4"
+FIXTURES = Path(__file__).resolve().parents[1] / "data/fixtures/nusmv-2.5.4"
 
 
 def fixture(name: str) -> str:

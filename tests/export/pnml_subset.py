@@ -10,7 +10,7 @@ from lxml import etree
 
 PNML_NS = "{http://www.pnml.org/version-2009/grammar/pnml}"
 MCC_NS = "{http://mcc.lip6.fr/}"
-GRAMMAR = Path("/work/shared/pnml-grammar-2009/ptnet.pntd")
+GRAMMAR = Path(__file__).resolve().parents[1] / "data/pnml-grammar-2009/ptnet.pntd"
 
 
 def validate(text: str) -> None:

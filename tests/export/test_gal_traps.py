@@ -1,4 +1,4 @@
-"""The ITS-Tools traps listed in ../shared/fixtures/README.md, checked on every GAL export."""
+"""The ITS-Tools traps listed in tests/data/fixtures/README.md, checked on every GAL export."""
 
 from __future__ import annotations
 

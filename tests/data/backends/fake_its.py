@@ -1,7 +1,7 @@
 """A stand-in for its-reach / its-ctl, for end-to-end tests of the adapter (never a checker).
 
 Run as ``fake_its.py its-reach|its-ctl ARGS``. It prints what the libITS tools
-print (see ../shared/fixtures/its-libits-1106fd7), with verdicts chosen by
+print (see tests/data/fixtures/its-libits-1106fd7), with verdicts chosen by
 the test through environment variables:
 
   FAKE_ITS_MODE     honest (default) | garbage | hang | parse | oom | help
