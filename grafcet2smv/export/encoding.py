@@ -202,10 +202,10 @@ def declaration_order(
                 put(n.input.get(name))
                 put(n.prev.get(name))
         for a in g.actions_of(st.name):
-            name = getattr(a, "variable", None)
-            if name is not None:
-                put(n.internal.get(name))
-                put(n.bvar.get(name))
+            variable = getattr(a, "variable", None)
+            if variable is not None:
+                put(n.internal.get(variable))
+                put(n.bvar.get(variable))
     for ident in idents:
         put(ident)
     return order
