@@ -104,7 +104,7 @@ def plans(draw) -> Plan:
                     "id": cid,
                     "command": draw(words),
                     "params": params,
-                    "conditions": [c for c in conds if c in cids],
+                    "conditions": [c for c in conds if c in cids and c != cid],  # "-" may be cid
                 }
             )
         missions.append({"vehicle": v, "commands": cmds})
