@@ -21,7 +21,7 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, StrictBool, StrictInt, ValidationError
 
 from ..errors import ModelError
-from ..plan.jsonpos import format_path, locate
+from ..plan.jsonpos import PositionIndex, format_path
 from ..plan.load import parse_json_text
 from .expr import TRUE, to_text
 from .model import (
@@ -100,9 +100,10 @@ class _Grafcet(_Doc):
 def grafcet_from_json(text: str, source: str | None = None) -> Grafcet:
     """Return the validated GRAFCET of a JSON text."""
     data = parse_json_text(text, source)
+    index = PositionIndex(text, data)
 
     def err(path: tuple[str | int, ...], message: str) -> ModelError:
-        pos = locate(text, path)
+        pos = index.locate(path)
         return ModelError(
             message,
             source=source,

@@ -1,7 +1,10 @@
 """Return the line and column of a JSON path in a JSON text.
 
-Used on the error path and for report locations (SARIF), never in a hot loop:
-it walks the text to the wanted value and skips siblings with the C decoder.
+``PositionIndex`` is built once per text, in one pass, and answers every lookup
+of that text (report locations ask for every command of a plan): the offset of
+every object and array is found by one regular-expression scan that steps over
+strings, then matched to the parsed value by a walk in document order. A
+scalar is found from its parent container, which is small.
 """
 
 from __future__ import annotations
@@ -11,9 +14,14 @@ import math
 import re
 from collections.abc import Sequence
 from json.decoder import scanstring  # type: ignore[attr-defined]
+from typing import Any
 
 _WS = " \t\r\n"
 _decoder = json.JSONDecoder()
+
+# Everything up to and including the next '{' or '[' that is not inside a string. The
+# quantifiers are possessive: a text with no bracket left fails in one linear attempt.
+_NEXT_OPEN = re.compile(r'(?:[^"{\[]++|"(?:[^"\\]++|\\.)*+")*+[{\[]', re.DOTALL)
 
 
 def _skip_ws(text: str, i: int) -> int:
@@ -23,49 +31,127 @@ def _skip_ws(text: str, i: int) -> int:
     return i
 
 
-def offset_of(text: str, path: Sequence[str | int]) -> int | None:
-    """Return the offset where the value at ``path`` starts, or of its deepest existing parent."""
-    i = _skip_ws(text, 0)
-    best: int | None = i if i < len(text) else None
-    try:
-        for key in path:
+def _container_offsets(text: str) -> list[int]:
+    """Return the offset of every '{' and '[' of a JSON text, in document order."""
+    out = []
+    match, pos = _NEXT_OPEN.match, 0
+    while (m := match(text, pos)) is not None:
+        pos = m.end()
+        out.append(pos - 1)
+    return out
+
+
+def _containers(data: Any) -> list[Any]:
+    """Return the objects and arrays of a JSON value in document (pre-)order, iteratively."""
+    out: list[Any] = []
+    stack = [data]
+    while stack:
+        node = stack.pop()
+        out.append(node)
+        kids = [c for c in (node.values() if isinstance(node, dict) else node) if _is_container(c)]
+        kids.reverse()
+        stack.extend(kids)
+    return out
+
+
+def _is_container(value: object) -> bool:
+    return isinstance(value, dict | list)
+
+
+def _child_offset(text: str, i: int, key: str | int) -> int | None:
+    """Return the offset of member ``key`` of the container that starts at ``i``."""
+    ch = text[i]
+    i = _skip_ws(text, i + 1)
+    if ch == "{" and isinstance(key, str):
+        while i < len(text) and text[i] == '"':
+            name, i = scanstring(text, i + 1)
+            i = _skip_ws(text, _skip_ws(text, i) + 1)  # the ':'
+            if name == key:
+                return i
+            _, i = _decoder.raw_decode(text, i)
             i = _skip_ws(text, i)
-            if i >= len(text):
-                return best
-            ch = text[i]
-            if ch == "{" and isinstance(key, str):
+            if i < len(text) and text[i] == ",":
                 i = _skip_ws(text, i + 1)
-                found = False
-                while i < len(text) and text[i] == '"':
-                    name, i = scanstring(text, i + 1)
-                    i = _skip_ws(text, i)
-                    i = _skip_ws(text, i + 1)  # the ':'
-                    if name == key:
-                        found = True
-                        break
-                    _, i = _decoder.raw_decode(text, i)
-                    i = _skip_ws(text, i)
-                    if i < len(text) and text[i] == ",":
-                        i = _skip_ws(text, i + 1)
-                if not found:
-                    return best
-            elif ch == "[" and isinstance(key, int):
+        return None
+    if ch == "[" and isinstance(key, int) and key >= 0:
+        for _ in range(key):
+            if i >= len(text) or text[i] == "]":
+                return None
+            _, i = _decoder.raw_decode(text, i)
+            i = _skip_ws(text, i)
+            if i < len(text) and text[i] == ",":
                 i = _skip_ws(text, i + 1)
-                for _ in range(key):
-                    if i >= len(text) or text[i] == "]":
-                        return best
-                    _, i = _decoder.raw_decode(text, i)
-                    i = _skip_ws(text, i)
-                    if i < len(text) and text[i] == ",":
-                        i = _skip_ws(text, i + 1)
-                if i >= len(text) or text[i] == "]":
-                    return best
+        return None if i >= len(text) or text[i] == "]" else i
+    return None
+
+
+class PositionIndex:
+    """Where each part of one JSON text starts; ``data`` is that text, already parsed.
+
+    Built on the first lookup (a plan that is never located costs nothing), then
+    each lookup walks its path in ``data`` and costs the path's length, plus the
+    size of the parent container when the path ends at a scalar.
+    """
+
+    def __init__(self, text: str, data: object) -> None:
+        self._text = text
+        self._data = data  # kept alive: the index is keyed by the identity of its containers
+        self._where: dict[int, tuple[int, int]] | None = None  # id -> (offset, line)
+
+    def _index(self) -> dict[int, tuple[int, int]]:
+        if self._where is None:
+            text = self._text
+            containers = _containers(self._data) if _is_container(self._data) else []
+            offsets = _container_offsets(text)
+            where: dict[int, tuple[int, int]] = {}
+            if len(offsets) == len(containers):  # else not the text of data: locate nothing
+                line, last = 1, 0
+                for c, off in zip(containers, offsets, strict=True):
+                    line += text.count("\n", last, off)  # offsets ascend: one pass in all
+                    last = off
+                    where[id(c)] = (off, line)
+            self._where = where
+        return self._where
+
+    def _find(self, path: Sequence[str | int]) -> tuple[int, int] | None:
+        """Return (offset, line) of the value at ``path`` or of its deepest existing parent."""
+        index = self._index()
+        node = self._data
+        best = index.get(id(node))
+        if best is None:  # a scalar document, or text and data disagree
+            i = _skip_ws(self._text, 0)
+            return (i, self._text.count("\n", 0, i) + 1) if i < len(self._text) else None
+        for key in path:
+            if isinstance(node, dict) and isinstance(key, str) and key in node:
+                node = node[key]
+            elif isinstance(node, list) and isinstance(key, int) and 0 <= key < len(node):
+                node = node[key]
             else:
                 return best
-            best = i
-    except (ValueError, IndexError):
+            found = index.get(id(node)) if _is_container(node) else None
+            if found is None:  # a scalar: look for it in its parent
+                try:
+                    off = _child_offset(self._text, best[0], key)
+                except (ValueError, IndexError):
+                    off = None
+                if off is None:
+                    return best
+                return off, best[1] + self._text.count("\n", best[0], off)
+            best = found
         return best
-    return best
+
+    def offset_of(self, path: Sequence[str | int]) -> int | None:
+        """Return the offset where the value at ``path`` starts, or of its deepest existing parent."""
+        found = self._find(path)
+        return None if found is None else found[0]
+
+    def locate(self, path: Sequence[str | int]) -> tuple[int, int] | None:
+        """Return (line, column) of the value at ``path`` (or its deepest existing parent)."""
+        found = self._find(path)
+        if found is None:
+            return None
+        off, line = found
+        return line, off - (self._text.rfind("\n", 0, off) + 1) + 1
 
 
 def line_col(text: str, offset: int) -> tuple[int, int]:
@@ -76,9 +162,15 @@ def line_col(text: str, offset: int) -> tuple[int, int]:
 
 
 def locate(text: str, path: Sequence[str | int]) -> tuple[int, int] | None:
-    """Return (line, column) of the value at ``path`` (or its deepest existing parent)."""
-    off = offset_of(text, path)
-    return None if off is None else line_col(text, off)
+    """Return (line, column) of ``path`` in a well-formed JSON text: one lookup.
+
+    Callers that look up more than one path build one ``PositionIndex`` instead.
+    """
+    try:
+        data = json.loads(text)
+    except (ValueError, RecursionError):
+        return None
+    return PositionIndex(text, data).locate(path)
 
 
 def format_path(path: Sequence[str | int]) -> str:

@@ -13,7 +13,7 @@ from typing import Any
 from pydantic import ValidationError
 
 from ..errors import PlanError, PlanSyntaxError
-from .jsonpos import find_problem, format_path, line_col, locate
+from .jsonpos import PositionIndex, find_problem, format_path, line_col
 from .model import Plan
 
 MAX_PLAN_BYTES = 8 * 1024 * 1024
@@ -269,10 +269,7 @@ def plan_from_data(
 def parse_plan_json(text: str, source: str | None = None) -> LoadedPlan:
     """Return the plan of a JSON text."""
     data = parse_json_text(text, source)
-
-    def locator(path: Sequence[str | int]) -> tuple[int, int] | None:
-        return locate(text, path)
-
+    locator = PositionIndex(text, data).locate  # one index answers every lookup of this text
     plan, warnings = plan_from_data(data, locator, source)
     return LoadedPlan(plan, source or "<string>", text, "json", locator, tuple(warnings))
 
