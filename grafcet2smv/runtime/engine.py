@@ -11,7 +11,8 @@ properties are setpoint commands: returned, never added to the tick's facts.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import heapq
+from collections.abc import Callable, Container
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -76,21 +77,56 @@ def _cost(atom: Atom, kind: Kind, bound: set[Variable], table: dict[str, Builtin
 
 
 def join_order(rule: Rule, kinds: dict[str, Kind]) -> tuple[Atom, ...]:
-    """Return the body atoms of ``rule`` in the order the engine evaluates them."""
+    """Return the body atoms of ``rule`` in the order the engine evaluates them.
+
+    Greedy: the cheapest atom next, the first written on a tie. An atom's cost only
+    falls as variables get bound, so the costs live in a heap and only the atoms
+    that hold a newly bound variable are costed again (linear in the body, up to
+    the log of the heap, where costing every atom at every pick was quadratic).
+    """
     table = builtin_table()
+    body = rule.body
     bound: set[Variable] = set()
-    rest = list(rule.body)
+    holders: dict[Variable, list[int]] = {}
+    for i, a in enumerate(body):
+        for v in dict.fromkeys(a.variables()):
+            holders.setdefault(v, []).append(i)
+    cost: list[float | None] = [_cost(a, kinds[a.predicate], bound, table) for a in body]
+    heap = [(c, i) for i, c in enumerate(cost) if c is not None]
+    heapq.heapify(heap)
+    taken = [False] * len(body)
     order: list[Atom] = []
-    while rest:
-        costs = [(_cost(a, kinds[a.predicate], bound, table), i) for i, a in enumerate(rest)]
-        ready = [(c, i) for c, i in costs if c is not None]
-        if not ready:
+    while len(order) < len(body):
+        while heap and (taken[heap[0][1]] or heap[0][0] != cost[heap[0][1]]):
+            heapq.heappop(heap)  # taken already, or costed lower since
+        if not heap:
             raise ValueError(f"rule {rule.name} cannot be ordered (unsafe)")
-        _, i = min(ready)
-        atom = rest.pop(i)
+        _, i = heapq.heappop(heap)
+        taken[i] = True
+        atom = body[i]
         order.append(atom)
-        bound.update(atom.variables())
+        for v in atom.variables():
+            if v in bound:
+                continue
+            bound.add(v)
+            for j in holders[v]:
+                if not taken[j]:
+                    c = _cost(body[j], kinds[body[j].predicate], bound, table)
+                    if c != cost[j]:
+                        cost[j] = c
+                        if c is not None:
+                            heapq.heappush(heap, (c, j))
     return tuple(order)
+
+
+class _BoundBefore:
+    """The variables bound before atom ``k`` of a join order (without a set per atom)."""
+
+    def __init__(self, first: dict[Variable, int], k: int) -> None:
+        self._first, self._k = first, k
+
+    def __contains__(self, v: object) -> bool:
+        return isinstance(v, Variable) and self._first.get(v, self._k) < self._k
 
 
 class CompiledRule:
@@ -108,12 +144,13 @@ class CompiledRule:
         self._ctx = ctx
         table = builtin_table()
         cont: Cont = self._emit
-        bound_after: list[set[Variable]] = []
-        bound: set[Variable] = set()
-        for atom in self.order:
-            bound_after.append(set(bound))
-            bound.update(atom.variables())
-        for atom, before in zip(reversed(self.order), reversed(bound_after), strict=True):
+        first: dict[Variable, int] = {}  # where in the order each variable is first bound
+        for k, atom in enumerate(self.order):
+            for v in atom.variables():
+                first.setdefault(v, k)
+        for k in reversed(range(len(self.order))):
+            atom = self.order[k]
+            before = _BoundBefore(first, k)
             cont = self._step(atom, vocab_kinds[atom.predicate], before, cont, table)
         self._entry = cont
         self._nslots = len(self.slots)
@@ -129,7 +166,7 @@ class CompiledRule:
         return self.matches
 
     # The closures below are the compiled join; each reads the tick's KB from ctx[0].
-    def _term(self, t: Term, bound: set[Variable]) -> tuple[str, Any]:
+    def _term(self, t: Term, bound: Container[Variable]) -> tuple[str, Any]:
         if isinstance(t, Variable):
             return ("slot", self.slots[t]) if t in bound else ("bind", self.slots[t])
         if isinstance(t, Literal):
@@ -137,7 +174,12 @@ class CompiledRule:
         return ("const", t.name)
 
     def _step(
-        self, atom: Atom, kind: Kind, bound: set[Variable], k: Cont, table: dict[str, Builtin]
+        self,
+        atom: Atom,
+        kind: Kind,
+        bound: Container[Variable],
+        k: Cont,
+        table: dict[str, Builtin],
     ) -> Cont:
         ctx = self._ctx
         terms = [self._term(t, bound) for t in atom.args]

@@ -250,9 +250,41 @@ def _arity_ok(atom: Atom, kind: Kind) -> tuple[bool, str]:
     return b.min_args <= n <= b.max_args, f"{b.min_args}..{b.max_args} arguments"
 
 
+def _unbindable_builtins(rule: Rule, vocab: Vocabulary, bound: set[Variable]) -> list[Atom]:
+    """Return the body builtins whose inputs no atom binds, in body order; extend ``bound``.
+
+    A worklist: each builtin waits on a count of unbound inputs, and binding a
+    variable only visits the builtins that read it (linear, where re-scanning the
+    pending builtins until none moves was quadratic in a chain of builtins).
+    """
+    table = builtin_table()
+    builtins = [a for a in rule.body if vocab.kinds[a.predicate] is Kind.BUILTIN]
+    missing: list[int] = []
+    readers: dict[Variable, list[int]] = {}
+    ready: list[int] = []
+    for i, atom in enumerate(builtins):
+        b = table[local_name(atom.predicate)]
+        inputs = atom.args[1:] if b.function else atom.args
+        unbound = {t for t in inputs if isinstance(t, Variable) and t not in bound}
+        missing.append(len(unbound))
+        for v in unbound:
+            readers.setdefault(v, []).append(i)
+        if not unbound:
+            ready.append(i)
+    while ready:
+        for v in builtins[ready.pop()].variables():
+            if v in bound:
+                continue
+            bound.add(v)
+            for j in readers.get(v, ()):
+                missing[j] -= 1
+                if missing[j] == 0:
+                    ready.append(j)
+    return [a for i, a in enumerate(builtins) if missing[i] > 0]
+
+
 def check_rule(rule: Rule, vocab: Vocabulary, source: str) -> None:
     """Raise InputError if ``rule`` uses an undeclared predicate, a wrong arity or is unsafe."""
-    table = builtin_table()
     for part, atoms in (("body", rule.body), ("head", rule.head)):
         for atom in atoms:
             where: dict[str, Any] = {"source": source, "line": atom.line, "column": atom.column}
@@ -290,17 +322,7 @@ def check_rule(rule: Rule, vocab: Vocabulary, source: str) -> None:
     for atom in rule.body:
         if vocab.kinds[atom.predicate] is not Kind.BUILTIN:
             bound.update(atom.variables())
-    pending = [a for a in rule.body if vocab.kinds[a.predicate] is Kind.BUILTIN]
-    progress = True
-    while pending and progress:
-        progress = False
-        for atom in list(pending):
-            b = table[local_name(atom.predicate)]
-            inputs = atom.args[1:] if b.function else atom.args
-            if all(not isinstance(t, Variable) or t in bound for t in inputs):
-                bound.update(atom.variables())
-                pending.remove(atom)
-                progress = True
+    pending = _unbindable_builtins(rule, vocab, bound)
     if pending:
         atom = pending[0]
         free = [str(v) for v in atom.variables() if v not in bound]
