@@ -12,8 +12,10 @@ it decides the formula exactly (``static.decide``), else by the model checker â€
 from __future__ import annotations
 
 import difflib
+import gc
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -247,8 +249,27 @@ def load_for_verify(path: str | Path) -> tuple[LoadedPlan, PlanGrafcet]:
             "verify checks mission plans; for a bare GRAFCET model use 'grafcet2smv check'",
             source=str(path),
         )
-    lp = load_plan(path)
-    return lp, plan_to_grafcet(lp.plan)
+    with collector_paused():
+        lp = load_plan(path)
+        return lp, plan_to_grafcet(lp.plan)
+
+
+@contextmanager
+def collector_paused() -> Iterator[None]:
+    """Pause Python's cycle collector while a plan's long-lived model is built.
+
+    Building a large plan allocates mostly objects that live on; each full
+    collection rescans all of them (a third of the CPU time of a 10,000-command
+    plan). Reference counting still frees what is dropped; cycles wait for the
+    collector, which resumes after the block.
+    """
+    was = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was:
+            gc.enable()
 
 
 def verify_plan(
@@ -277,10 +298,11 @@ def verify_plan(
         (f"{lp.source}:{w.line}: " if w.line else f"{lp.source}: ") + f"{w.path}: {w.message}"
         for w in lp.warnings
     ] + _unknown_commands(lp, lib)
-    instances = _select(lib, opts.properties, lambda chosen: instantiate(lib, pg, chosen))
-    hb = build(pg.plan)
-    decider = Decider(pg, hb)
-    index = Index.of(pg, lib.vocabulary)
+    with collector_paused():
+        instances = _select(lib, opts.properties, lambda chosen: instantiate(lib, pg, chosen))
+        hb = build(pg.plan)
+        decider = Decider(pg, hb)
+        index = Index.of(pg, lib.vocabulary)
     engine = "both" if opts.cross_check else opts.engine
     results: dict[str, Result] = {}
     crosses: dict[str, Result] = {}
