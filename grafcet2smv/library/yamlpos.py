@@ -11,6 +11,9 @@ from ..errors import InputError
 
 Locator = Callable[[Sequence[str | int]], "tuple[int, int] | None"]
 
+# libyaml's safe loader when PyYAML was built with it (a library loads 10x faster), same data
+_Loader: Any = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
 
 def _locate(root: yaml.Node | None, path: Sequence[str | int]) -> tuple[int, int] | None:
     node = root
@@ -39,8 +42,8 @@ def _locate(root: yaml.Node | None, path: Sequence[str | int]) -> tuple[int, int
 def load_yaml(text: str, source: str) -> tuple[Any, Locator]:
     """Return the data of a YAML text and a locator of its paths, or raise a located InputError."""
     try:
-        data = yaml.safe_load(text)
-        root = yaml.compose(text, Loader=yaml.SafeLoader)
+        data = yaml.load(text, Loader=_Loader)
+        root = yaml.compose(text, Loader=_Loader)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         problem = getattr(exc, "problem", None) or str(exc)
