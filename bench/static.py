@@ -1,15 +1,21 @@
 """Benchmark: the static analyses of a plan of 1,000 vehicles x 100 commands (target: under 2 s).
 
-    .venv/bin/python bench/static.py [VEHICLES] [COMMANDS]
+    .venv/bin/python bench/static.py [VEHICLES] [COMMANDS] [teams|pipeline]
+    .venv/bin/python bench/static.py --end-to-end [VxM ...]
 
-The plan is a pipeline: command k of vehicle v waits for command k of vehicle
-v-1 with probability 0.3 (acyclic), and every vehicle drives to its own
-place except every 10th, which shares a place with the vehicle before it.
+The plan of the first form is timed in process, analysis by analysis (below).
+``pipeline``: command k of vehicle v waits for command k of vehicle v-1 at every
+third command (the whole fleet is one chain of waits); ``teams``: see make_plan.
 Timed: happens-before graph and liveness (Kahn), cycle search, the
 mutual-exclusion decision of every same-place pair (with its pair search),
 EF of every condition variable, AG EF / AF all-ended, and the structural
 checks of every mission. Not timed: building the Plan and its GRAFCET, and parsing the formulas
 (done once per property by the library's instantiation).
+
+``--end-to-end`` writes each pipeline plan as a JSON file and times the whole
+process ``grafcet2smv verify --engine static --no-cache PLAN`` (start-up, reading,
+GRAFCET, library, every property, the text report), wall clock and CPU; targets:
+1,000 x 100 under 2 s, 10,000 x 2 under 5 s. The plan size limit is raised to 64 MiB.
 """
 
 from __future__ import annotations
@@ -39,16 +45,18 @@ def make_plan(vehicles: int, commands: int, shape: str = "teams", seed: int = 1)
     over to the next through one condition; vehicle i shares one place (its
     command 50) with vehicle i-1, guarded by a condition every other time.
     ``pipeline``: every vehicle's command k waits for command k of the vehicle
-    before it with probability 0.3 (the whole fleet is one chain of waits) —
+    before it at every third command (the whole fleet is one chain of waits) —
     the worst case for the precedence queries.
     """
     rng = random.Random(seed)
     missions = []
+    # where vehicle v meets vehicle v-1; in the pipeline, at a command that waits (guarded)
+    meet = commands // 2 if shape == "teams" else commands // 2 // 3 * 3
     for v in range(vehicles):
         cmds: list[dict[str, object]] = [{"id": f"v{v}_0", "command": "start"}]
         for k in range(1, commands - 1):
             x, y = float(v * 1000 + k), 0.0
-            if k == commands // 2 and v % 10:
+            if k == meet and v % 10:
                 x = float((v - 1) * 1000 + k)  # meets the previous vehicle there
             cmd: dict[str, object] = {
                 "id": f"v{v}_{k}",
@@ -56,8 +64,9 @@ def make_plan(vehicles: int, commands: int, shape: str = "teams", seed: int = 1)
                 "params": {"pos_x": x, "pos_y": y, "vel": 1.0},
             }
             conds = []
-            chained = v % 10 != 0 if shape == "teams" else v > 0
-            if chained and rng.random() < 0.3:
+            if shape == "teams" and v % 10 != 0 and rng.random() < 0.3:
+                conds.append(f"v{v - 1}_{k}")
+            if shape == "pipeline" and v > 0 and k % 3 == 0:
                 conds.append(f"v{v - 1}_{k}")
             if shape == "teams" and k == commands // 2 and v % 10 and v % 2:
                 conds.append(f"v{v - 1}_{k}")  # the guarded handovers
@@ -77,7 +86,55 @@ def make_plan(vehicles: int, commands: int, shape: str = "teams", seed: int = 1)
     )
 
 
+def pipeline_json(vehicles: int, commands: int) -> dict[str, object]:
+    """Return the JSON data of the pipeline plan, as a user would write it (via make_plan)."""
+    return make_plan(vehicles, commands, "pipeline").to_json_data()
+
+
+def end_to_end(sizes: list[tuple[int, int]]) -> None:
+    """Time ``grafcet2smv verify --engine static`` as a whole process on pipeline plans."""
+    import json
+    import os
+    import resource
+    import subprocess
+    import tempfile
+    from pathlib import Path
+
+    exe = Path(sys.executable).with_name("grafcet2smv")
+    env = {**os.environ, "GRAFCET2SMV_MAX_PLAN_BYTES": str(64 * 1024 * 1024)}
+    print(f"{exe.name} verify --engine static --no-cache PLAN (pipeline plans, whole process)")
+    with tempfile.TemporaryDirectory() as tmp:
+        for n, m in sizes:
+            path = Path(tmp) / f"pipeline-{n}x{m}.json"
+            path.write_text(json.dumps(pipeline_json(n, m), indent=1), encoding="utf-8")
+            before = resource.getrusage(resource.RUSAGE_CHILDREN)
+            t = time.perf_counter()
+            run = subprocess.run(
+                [str(exe), "verify", "--engine", "static", "--no-cache", str(path)],
+                capture_output=True,
+                text=True,
+                env=env,
+                cwd=tmp,
+            )
+            wall = time.perf_counter() - t
+            after = resource.getrusage(resource.RUSAGE_CHILDREN)
+            cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+            last = (run.stdout.strip().splitlines() or ["?"])[-1]
+            summary = [ln.strip() for ln in run.stdout.splitlines() if " holds (" in ln]
+            print(
+                f"  {n:>6} x {m:<3} = {n * m:>7} commands, {path.stat().st_size / 1e6:5.1f} MB:"
+                f" wall {wall:7.2f} s, CPU {cpu:7.2f} s, exit {run.returncode};"
+                f" {summary[-1] if summary else ''} -> {last}"
+            )
+
+
 def main() -> None:
+    if len(sys.argv) > 1 and sys.argv[1] == "--end-to-end":
+        given = [tuple(int(x) for x in a.split("x")) for a in sys.argv[2:]]
+        default = [(10, 100), (30, 100), (100, 100), (300, 100), (1000, 100)]
+        default += [(1000, 2), (3000, 2), (10000, 2)]
+        end_to_end([(n, m) for n, m in given] or default)
+        return
     vehicles = int(sys.argv[1]) if len(sys.argv) > 1 else 1000
     commands = int(sys.argv[2]) if len(sys.argv) > 2 else 100
     shape = sys.argv[3] if len(sys.argv) > 3 else "teams"
