@@ -6,12 +6,19 @@
 
 Operators, loosest first: ``<->``, ``->`` (right-associative), ``|``, ``&``,
 then the unary ``!``, ``AG AF AX EG EF EX`` and ``A[p U q]``, ``E[p U q]``.
+
+The parser builds the formula while it parses (LALR callbacks, no parse tree,
+no recursion), keeps a chain ``a & b & ... & z`` (or ``|``) balanced so that
+its depth grows with the logarithm of its length, and refuses a formula nested
+deeper than ``limits.MAX_NESTING``: every later walk of the formula recurses.
 """
 
 from __future__ import annotations
 
 import json
+from dataclasses import dataclass, field
 from functools import cache
+from typing import cast
 
 from lark import (
     Lark,
@@ -24,15 +31,16 @@ from lark import (
 )
 
 from ..errors import FormulaError
+from ..limits import MAX_NESTING
 from . import syntax as s
 
 GRAMMAR = r"""
 ?start: iff
-?iff: implies | iff "<->" implies            -> iff
-?implies: or_ | or_ "->" implies             -> implies
-?or_: and_ | or_ "|" and_                    -> or_
-?and_: unary | and_ "&" unary                -> and_
-?unary: "!" unary                            -> not_
+?iff: implies | iff IFF implies              -> iff
+?implies: or_ | or_ IMPLIES implies          -> implies
+?or_: and_ | or_ OR and_                     -> or_
+?and_: unary | and_ AND unary                -> and_
+?unary: NOT unary                            -> not_
       | TEMPORAL unary                       -> temporal
       | A_BRACKET iff U iff "]"              -> au
       | E_BRACKET iff U iff "]"              -> eu
@@ -51,6 +59,11 @@ E_BRACKET.3: /E\s*\[/
 U.3: /U(?![A-Za-z0-9_.])/
 TRUE.3: /TRUE(?![A-Za-z0-9_.])/
 FALSE.3: /FALSE(?![A-Za-z0-9_.])/
+NOT: "!"
+AND: "&"
+OR: "|"
+IMPLIES: "->"
+IFF: "<->"
 CMPOP: "<=" | ">=" | "!=" | "=" | "<" | ">"
 NAME: /[A-Za-z_][A-Za-z0-9_.]*/ | /[0-9][A-Za-z0-9_.]*/
 ARG: /[^\s()"]+/
@@ -61,104 +74,205 @@ SIGNED_INT: /-?[0-9]+/
 %ignore WS
 """
 
+_TEMPORAL: dict[str, type[s.AG | s.AF | s.AX | s.EG | s.EF | s.EX]] = {
+    "AG": s.AG,
+    "AF": s.AF,
+    "AX": s.AX,
+    "EG": s.EG,
+    "EF": s.EF,
+    "EX": s.EX,
+}
+
+
+class _Refused(Exception):
+    """A formula the parser refuses, at a token (turned into a located FormulaError)."""
+
+    def __init__(self, message: str, token: Token) -> None:
+        super().__init__(message)
+        self.message = message
+        self.token = token
+
+
+@dataclass(frozen=True)
+class _Node:
+    """A finished subformula and its depth (a leaf has depth 1)."""
+
+    formula: s.Formula
+    depth: int
+
+
+@dataclass
+class _Chain:
+    """The operands of a chain of one associative operator, balanced when it is used."""
+
+    op: type[s.And | s.Or]
+    token: Token  # the first operator, where a refusal points
+    items: list[_Node] = field(default_factory=list)
+
+
+def _balanced(op: type[s.And | s.Or], items: list[_Node]) -> _Node:
+    """Return the balanced tree of ``items`` (left half the larger: ``a & b & c`` is left-deep)."""
+    if len(items) == 1:
+        return items[0]
+    half = (len(items) + 1) // 2
+    left, right = _balanced(op, items[:half]), _balanced(op, items[half:])
+    return _Node(op(left.formula, right.formula), 1 + max(left.depth, right.depth))
+
+
+def _node(x: _Node | _Chain) -> _Node:
+    if isinstance(x, _Node):
+        return x
+    node = _balanced(x.op, x.items)
+    if node.depth > MAX_NESTING:
+        raise _Refused(f"formula nested deeper than {MAX_NESTING}", x.token)
+    return node
+
+
+def _op(token: Token, formula: s.Formula, *args: _Node | _Chain) -> _Node:
+    depth = 1 + max((_node(a).depth for a in args), default=0)
+    if depth > MAX_NESTING:
+        raise _Refused(f"formula nested deeper than {MAX_NESTING}", token)
+    return _Node(formula, depth)
+
+
+def _chain(op: type[s.And | s.Or], a: _Node | _Chain, token: Token, b: _Node | _Chain) -> _Chain:
+    """Return the chain ``a op b``; a chain of the same operator is extended, not nested."""
+    chain = a if isinstance(a, _Chain) and a.op is op else _Chain(op, token, [_node(a)])
+    if isinstance(b, _Chain) and b.op is op:
+        chain.items.extend(b.items)
+    else:
+        chain.items.append(_node(b))
+    return chain
+
+
+Part = _Node | _Chain
+CARET_WINDOW = 72  # characters of a long formula shown around an error
+
+
+class _Build(Transformer):  # type: ignore[type-arg]
+    """The LALR callbacks: each reduction builds its node from finished children."""
+
+    @v_args(inline=True)
+    def true(self, tok: Token) -> Part:
+        return _Node(s.Bool(True), 1)
+
+    @v_args(inline=True)
+    def false(self, tok: Token) -> Part:
+        return _Node(s.Bool(False), 1)
+
+    @v_args(inline=True)
+    def name(self, tok: Token) -> Part:
+        return _Node(s.Name(str(tok)), 1)
+
+    @v_args(inline=True)
+    def arg(self, tok: Token) -> str:
+        if tok.type != "STRING":
+            return str(tok)
+        try:
+            value = json.loads(str(tok))
+        except json.JSONDecodeError as exc:
+            raise _Refused(f"bad string {str(tok)!r}: {exc.msg}", tok) from None
+        assert isinstance(value, str)
+        return value
+
+    @v_args(inline=True)
+    def call(self, func: Token, arg: str) -> Part:
+        return _Node(s.Call(str(func), arg), 1)
+
+    @v_args(inline=True)
+    def compare(self, name: Token, op: Token, value: Token) -> Part:
+        try:
+            number = int(value)
+        except ValueError:  # more digits than Python converts
+            raise _Refused(f"number too long ({len(value)} digits)", value) from None
+        return _Node(s.Compare(str(name), str(op), number), 1)
+
+    @v_args(inline=True)
+    def not_(self, tok: Token, a: Part) -> Part:
+        return _op(tok, s.Not(_node(a).formula), a)
+
+    @v_args(inline=True)
+    def and_(self, a: Part, tok: Token, b: Part) -> Part:
+        return _chain(s.And, a, tok, b)
+
+    @v_args(inline=True)
+    def or_(self, a: Part, tok: Token, b: Part) -> Part:
+        return _chain(s.Or, a, tok, b)
+
+    @v_args(inline=True)
+    def implies(self, a: Part, tok: Token, b: Part) -> Part:
+        return _op(tok, s.Implies(_node(a).formula, _node(b).formula), a, b)
+
+    @v_args(inline=True)
+    def iff(self, a: Part, tok: Token, b: Part) -> Part:
+        return _op(tok, s.Iff(_node(a).formula, _node(b).formula), a, b)
+
+    @v_args(inline=True)
+    def temporal(self, op: Token, a: Part) -> Part:
+        return _op(op, _TEMPORAL[str(op)](_node(a).formula), a)
+
+    @v_args(inline=True)
+    def au(self, tok: Token, p: Part, _u: Token, q: Part) -> Part:
+        return _op(tok, s.AU(_node(p).formula, _node(q).formula), p, q)
+
+    @v_args(inline=True)
+    def eu(self, tok: Token, p: Part, _u: Token, q: Part) -> Part:
+        return _op(tok, s.EU(_node(p).formula, _node(q).formula), p, q)
+
 
 @cache
 def _parser() -> Lark:
     """Return the parser, built on first use (keeps CLI start-up fast)."""
-    return Lark(GRAMMAR, start="start", parser="lalr", lexer="contextual")
+    return Lark(GRAMMAR, start="start", parser="lalr", lexer="contextual", transformer=_Build())
 
 
-class _Build(Transformer):
-    def true(self, _: list[Token]) -> s.Formula:
-        return s.Bool(True)
-
-    def false(self, _: list[Token]) -> s.Formula:
-        return s.Bool(False)
-
-    @v_args(inline=True)
-    def name(self, tok: Token) -> s.Formula:
-        return s.Name(str(tok))
-
-    @v_args(inline=True)
-    def arg(self, tok: Token) -> str:
-        return json.loads(str(tok)) if tok.type == "STRING" else str(tok)
-
-    @v_args(inline=True)
-    def call(self, func: Token, arg: str) -> s.Formula:
-        return s.Call(str(func), arg)
-
-    @v_args(inline=True)
-    def compare(self, name: Token, op: Token, value: Token) -> s.Formula:
-        return s.Compare(str(name), str(op), int(value))
-
-    @v_args(inline=True)
-    def not_(self, a: s.Formula) -> s.Formula:
-        return s.Not(a)
-
-    @v_args(inline=True)
-    def and_(self, a: s.Formula, b: s.Formula) -> s.Formula:
-        return s.And(a, b)
-
-    @v_args(inline=True)
-    def or_(self, a: s.Formula, b: s.Formula) -> s.Formula:
-        return s.Or(a, b)
-
-    @v_args(inline=True)
-    def implies(self, a: s.Formula, b: s.Formula) -> s.Formula:
-        return s.Implies(a, b)
-
-    @v_args(inline=True)
-    def iff(self, a: s.Formula, b: s.Formula) -> s.Formula:
-        return s.Iff(a, b)
-
-    @v_args(inline=True)
-    def temporal(self, op: Token, a: s.Formula) -> s.Formula:
-        ops: dict[str, type[s.AG | s.AF | s.AX | s.EG | s.EF | s.EX]] = {
-            "AG": s.AG,
-            "AF": s.AF,
-            "AX": s.AX,
-            "EG": s.EG,
-            "EF": s.EF,
-            "EX": s.EX,
-        }
-        return ops[str(op)](a)
-
-    @v_args(inline=True)
-    def au(self, _a: Token, p: s.Formula, _u: Token, q: s.Formula) -> s.Formula:
-        return s.AU(p, q)
-
-    @v_args(inline=True)
-    def eu(self, _e: Token, p: s.Formula, _u: Token, q: s.Formula) -> s.Formula:
-        return s.EU(p, q)
+def _caret(text: str, line: int, col: int) -> str:
+    """Return the line of ``text`` at ``line`` with a caret under ``col`` (a window of a long line)."""
+    shown = text.split("\n")[line - 1]
+    start = max(0, col - 1 - CARET_WINDOW // 2)
+    if len(shown) > CARET_WINDOW:
+        shown = shown[start : start + CARET_WINDOW]
+    else:
+        start = 0
+    return f"\n    {shown}\n    {' ' * (col - 1 - start)}^"
 
 
 def parse_ctl(text: str, source: str | None = None) -> s.Formula:
     """Return the formula of ``text``; a FormulaError names the column on a syntax error."""
     try:
-        tree = _parser().parse(text)
-    except UnexpectedInput as exc:
-        col = getattr(exc, "column", None)
-        tok = getattr(exc, "token", None)
-        if (
-            isinstance(exc, UnexpectedEOF)
-            or col in (None, -1)
-            or (tok is not None and tok.type == "$END")
-        ):
-            col = len(text) + 1
-            what = "unexpected end of formula"
-        elif isinstance(exc, UnexpectedCharacters):
-            pos = exc.pos_in_stream if exc.pos_in_stream is not None else int(col) - 1
-            what = f"unexpected character {text[pos]!r}"
-        else:
-            tok = getattr(exc, "token", None)
-            what = (
-                f"unexpected {str(tok)!r}"
-                if tok is not None and str(tok)
-                else "unexpected end of formula"
-            )
-        caret = f"\n    {text}\n    {' ' * (int(col) - 1)}^"
+        return _node(cast(Part, _parser().parse(text))).formula
+    except _Refused as exc:
+        line, col = exc.token.line or 1, exc.token.column or 1
+        at = f"line {line}, column {col}" if "\n" in text else f"column {col}"
         raise FormulaError(
-            f"{what} at column {col}{caret}", source=source, column=int(col)
+            f"{exc.message} at {at}{_caret(text, line, col)}", source=source, column=col
         ) from None
-    formula: s.Formula = _Build().transform(tree)
-    return formula
+    except UnexpectedInput as exc:
+        raise _syntax_error(text, exc, source) from None
+
+
+def _syntax_error(text: str, exc: UnexpectedInput, source: str | None) -> FormulaError:
+    col = getattr(exc, "column", None)
+    tok = getattr(exc, "token", None)
+    if (
+        isinstance(exc, UnexpectedEOF)
+        or col in (None, -1)
+        or (tok is not None and tok.type == "$END")
+    ):
+        col = len(text) + 1
+        what = "unexpected end of formula"
+    elif isinstance(exc, UnexpectedCharacters):
+        pos = exc.pos_in_stream if exc.pos_in_stream is not None else int(col) - 1
+        what = f"unexpected character {text[pos]!r}"
+    else:
+        what = (
+            f"unexpected {str(tok)!r}"
+            if tok is not None and str(tok)
+            else "unexpected end of formula"
+        )
+    caret = (
+        _caret(text, 1, int(col))
+        if "\n" not in text
+        else f"\n    {text}\n    {' ' * (int(col) - 1)}^"
+    )
+    return FormulaError(f"{what} at column {col}{caret}", source=source, column=int(col))

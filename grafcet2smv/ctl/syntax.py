@@ -223,6 +223,8 @@ def to_text(f: Formula) -> str:
         op = {And: "&", Or: "|", Implies: "->", Iff: "<->"}[type(x)]
         if isinstance(x, Implies):  # right-associative
             left, right = go(x.left, p), go(x.right, p - 1)
+        elif isinstance(x, And | Or) and type(x.right) is type(x):  # associative: one chain
+            left, right = go(x.left, p - 1), go(x.right, p - 1)
         else:  # left-associative
             left, right = go(x.left, p - 1), go(x.right, p)
         s = f"{left} {op} {right}"

@@ -50,6 +50,31 @@ formulas = st.recursive(
 )
 
 
+def _flat(f):
+    """Return ``f`` as nested tuples with each & / | chain flattened: equality modulo associativity."""
+    if isinstance(f, s.And | s.Or):
+        items = []
+        for c in (f.left, f.right):
+            sub = _flat(c)
+            items.extend(sub[1:] if isinstance(c, type(f)) else [sub])
+        return (type(f).__name__, *items)
+    if isinstance(f, s.UNARY):
+        return (type(f).__name__, _flat(f.arg))
+    if isinstance(f, s.BINARY):
+        return (type(f).__name__, _flat(f.left), _flat(f.right))
+    return f
+
+
 @given(formulas)
 def test_printed_formula_parses_back_to_itself(f):
-    assert parse_ctl(s.to_text(f)) == f
+    back = parse_ctl(s.to_text(f))
+    assert _flat(back) == _flat(f)  # the parser may regroup a chain (it balances it)
+    assert parse_ctl(s.to_text(back)) == back
+
+
+def test_a_chain_prints_flat_and_parses_back_to_the_same_tree():
+    f = s.And(s.Name("a"), s.And(s.Name("b"), s.Name("c")))
+    assert s.to_text(f) == "a & b & c"
+    assert s.to_text(s.Or(s.Name("a"), s.And(s.Name("b"), s.Name("c")))) == "a | b & c"
+    assert s.to_text(s.And(s.Name("a"), s.Or(s.Name("b"), s.Name("c")))) == "a & (b | c)"
+    assert parse_ctl("a & b & c") == s.And(s.And(s.Name("a"), s.Name("b")), s.Name("c"))
