@@ -13,10 +13,10 @@ from __future__ import annotations
 import re
 from collections.abc import Iterable
 
+from ..textsafe import xml_chars
 from .base import Element
 
 _UNSAFE = re.compile(r"[^A-Za-z0-9_]")
-_INVALID_XML = re.compile("[^\t\n\r\u0020-\ud7ff\ue000-\ufffd\U00010000-\U0010ffff]")
 MAX_LEN = 48
 
 
@@ -36,7 +36,7 @@ def comment(text: str) -> str:
 
 def xml_text(text: str) -> str:
     """Return ``text`` without the characters XML 1.0 cannot hold (escaping is Jinja's)."""
-    return _INVALID_XML.sub("\ufffd", text)
+    return xml_chars(text)
 
 
 def mangle(prefix: str, name: str) -> tuple[str, bool]:

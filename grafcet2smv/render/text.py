@@ -11,11 +11,12 @@ from __future__ import annotations
 import re
 import unicodedata
 
+from ..textsafe import xml_chars
+
 ADVANCE = 0.61
 """Advance of one character cell, in font sizes (DejaVu Sans Mono: 0.602)."""
 
 _BREAKS = re.compile(r"(?<=, )|(?=·)|(?= \+ )|(?<=\()")
-_XML_BAD = re.compile("[\x00-\x08\x0b\x0c\x0e-\x1f\ud800-\udfff\ufffe\uffff]")
 
 
 def cells(text: str) -> int:
@@ -31,7 +32,7 @@ def width(text: str, size: float) -> float:
 def printable(text: str) -> str:
     """Return ``text`` with breaks and tabs as spaces, characters XML 1.0 forbids as U+FFFD."""
     flat = text.replace("\r\n", " ").replace("\n", " ").replace("\r", " ").replace("\t", " ")
-    return _XML_BAD.sub("\ufffd", flat)
+    return xml_chars(flat)
 
 
 def wrap(text: str, limit: int) -> tuple[str, ...]:

@@ -10,6 +10,7 @@ from collections.abc import Sequence
 from xml.etree import ElementTree as ET
 
 from ..check.verdict import Status
+from ..textsafe import xml_chars
 from ..verify.model import PlanReport
 
 
@@ -67,4 +68,7 @@ def render_junit(reports: Sequence[PlanReport]) -> str:
     root.set("errors", str(errors))
     root.set("time", f"{total:.6f}")
     ET.indent(root)
-    return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
+    # ElementTree escapes markup but writes C0 controls, U+FFFE and U+FFFF as they are, which
+    # no XML 1.0 parser accepts: over the whole document, so that no field is forgotten.
+    body = xml_chars(ET.tostring(root, encoding="unicode"))
+    return '<?xml version="1.0" encoding="UTF-8"?>\n' + body + "\n"

@@ -1,11 +1,24 @@
-"""Return the text report: a line per property, then each violation's trace."""
+"""Return the text report: a line per property, then each violation's trace.
+
+Ids, names and messages come from user files: every line is passed through
+``textsafe.visible``, so that no control character reaches the terminal raw.
+"""
 
 from __future__ import annotations
 
 from collections.abc import Sequence
 
 from ..check.verdict import Status
+from ..errors import EXIT_BAD_INPUT, EXIT_OK, EXIT_TOOL_ERROR, EXIT_VIOLATED
+from ..textsafe import visible
 from ..verify.model import PlanReport, exit_code
+
+VERDICT = {
+    EXIT_OK: "all properties hold",
+    EXIT_VIOLATED: "some properties are violated",
+    EXIT_BAD_INPUT: "some plans are bad input and were not checked",
+    EXIT_TOOL_ERROR: "some verdicts are inconclusive",
+}
 
 
 def _time(t: float) -> str:
@@ -14,6 +27,11 @@ def _time(t: float) -> str:
 
 def _short(formula: str, limit: int = 160) -> str:
     return formula if len(formula) <= limit else formula[: limit - 1] + "…"
+
+
+def _one_line(formula: str) -> str:
+    """Return a (YAML block) formula on one line: its line breaks are only spacing."""
+    return " ".join(part.strip() for part in formula.splitlines())
 
 
 def render_text(reports: Sequence[PlanReport]) -> str:
@@ -32,7 +50,7 @@ def render_text(reports: Sequence[PlanReport]) -> str:
                 f"  ({o.engine}, {_time(o.result.time_s)})"
             )
             if o.kind == "ctl":
-                out.append(f"  {'':<{width}}    {_short(o.formula)}")
+                out.append(f"  {'':<{width}}    {_short(_one_line(o.formula))}")
         for f in r.findings:
             out.append(f"  {f.kind}: {f.message}")
         bad = [o for o in r.outcomes if o.status != Status.HOLDS]
@@ -40,8 +58,10 @@ def render_text(reports: Sequence[PlanReport]) -> str:
             out.append("")
             out.append(f"  {o.status.value}: {o.id}")
             if o.kind == "ctl":
-                out.append(f"    formula: {o.formula}   (assumption: {o.result.assumption})")
-            if o.result.message:
+                out.append(
+                    f"    formula: {_one_line(o.formula)}   (assumption: {o.result.assumption})"
+                )
+            if o.result.message:  # one line: a line break in it may come from an id
                 out.append(f"    {o.result.message}")
             out.extend(f"    {line}" for line in o.explanation)
         counts: dict[str, int] = {}
@@ -50,12 +70,5 @@ def render_text(reports: Sequence[PlanReport]) -> str:
         summary = ", ".join(f"{n} {s.lower()}" for s, n in sorted(counts.items()))
         out.append(f"  {summary or 'no properties'} ({_time(r.time_s)})")
         out.append("")
-    code = exit_code(list(reports))
-    out.append(
-        {
-            0: "all properties hold",
-            1: "some properties are violated",
-            3: "some verdicts are inconclusive",
-        }[code]
-    )
-    return "\n".join(out) + "\n"
+    out.append(VERDICT[exit_code(list(reports))])
+    return "\n".join(visible(line) for line in out) + "\n"
