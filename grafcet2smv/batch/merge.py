@@ -22,14 +22,19 @@ def merge_reports(texts: Sequence[tuple[str, str]]) -> BatchResult:
             raise InputError(
                 f"malformed JSON: {exc.msg}", source=source, line=exc.lineno, column=exc.colno
             ) from None
+        except RecursionError:  # arrays in arrays... deeper than the decoder recurses
+            raise InputError("JSON nested too deeply to be a report", source=source) from None
         if not isinstance(doc, dict) or doc.get("format") != JSON_FORMAT:
             raise InputError(
                 f"not a grafcet2smv verify report (format {JSON_FORMAT})", source=source
             )
-        for i, plan in enumerate(doc.get("plans", [])):
+        plans = doc.get("plans")
+        if not isinstance(plans, list):
+            raise InputError("'plans' must be a list of plan reports", source=source, path="plans")
+        for i, plan in enumerate(plans):
             try:
                 report = decode_report(plan["data"])
-            except (KeyError, TypeError, ValueError):
+            except (KeyError, TypeError, ValueError, AttributeError):
                 raise InputError(
                     "plan entry without its report data", source=source, path=f"plans[{i}]"
                 ) from None

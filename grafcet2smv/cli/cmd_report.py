@@ -32,12 +32,9 @@ def merge(
 
     if fmt not in FORMATS:
         raise InputError(f"--format must be one of {', '.join(FORMATS)}, not {fmt!r}")
-    texts = []
-    for p in reports:
-        try:
-            texts.append((str(p), p.read_text(encoding="utf-8")))
-        except OSError as exc:
-            raise InputError(f"cannot read: {exc.strerror}", source=str(p)) from None
+    from ..textfile import read_text
+
+    texts = [(str(p), read_text(p, "report")) for p in reports]
     merged = merge_reports(texts)
     write_output(FORMATS[fmt](list(merged.reports)), output)
     raise typer.Exit(merged.exit_code)

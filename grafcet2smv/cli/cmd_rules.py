@@ -62,10 +62,9 @@ def _select(ticks: list[dict[str, Any]], limit: int) -> list[dict[str, Any]]:
 
 
 def _load_ticks(path: Path) -> list[dict[str, Any]]:
-    try:
-        lines = path.read_text(encoding="utf-8").splitlines()
-    except OSError as exc:
-        raise InputError(f"cannot read ticks: {exc.strerror}", source=str(path)) from None
+    from ..textfile import read_text
+
+    lines = read_text(path, "ticks").splitlines()
     out = []
     for n, line in enumerate(lines, 1):
         if not line.strip():

@@ -97,9 +97,24 @@ class _Tree(Transformer):
         return x, y
 
 
+def _strings_checked(tree: Any, lineno: int, source: str | None) -> Any:
+    """Return ``tree`` once each of its quoted strings is known to decode (JSON escapes)."""
+    for tok in tree.scan_values(lambda v: isinstance(v, Token) and v.type == "STRING"):
+        try:
+            json.loads(str(tok))
+        except json.JSONDecodeError as exc:
+            raise PlanSyntaxError(
+                f"bad string {str(tok)!r}: {exc.msg}",
+                source=source,
+                line=lineno,
+                column=tok.column + exc.colno - 1,
+            ) from None
+    return tree
+
+
 def _parse(text: str, start: str, lineno: int, source: str | None) -> Any:
     try:
-        return _Tree().transform(_parser().parse(text, start=start))
+        raw = _parser().parse(text, start=start)
     except UnexpectedInput as exc:
         at_end = isinstance(exc, UnexpectedToken) and exc.token.type == "$END"
         pos = exc.pos_in_stream
@@ -115,6 +130,7 @@ def _parse(text: str, start: str, lineno: int, source: str | None) -> Any:
         raise PlanSyntaxError(
             f"{what}; {hint}", source=source, line=lineno, column=column
         ) from None
+    return _Tree().transform(_strings_checked(raw, lineno, source))
 
 
 NON_FINITE = frozenset({"nan", "inf", "+inf", "-inf", "infinity", "+infinity", "-infinity"})

@@ -18,6 +18,8 @@ every builtin input) is bound by the body (Motik, Sattler, Studer: DL-safe rules
 
 from __future__ import annotations
 
+import math
+import re
 from pathlib import Path
 from typing import Any
 
@@ -31,6 +33,7 @@ from lark.exceptions import (
 )
 
 from ..errors import InputError
+from ..textfile import read_text
 from .builtins import builtin_table, local_name
 from .syntax import Atom, Individual, Kind, Literal, Rule, RuleSet, Term, Variable, Vocabulary
 
@@ -73,6 +76,27 @@ COMMENT: /#[^\n]*/
 """
 
 
+NUMERIC_TYPES = ("double", "float", "decimal", "integer", "int")
+BOOLEANS = {"true": True, "false": False, "1": True, "0": False}  # XSD boolean lexical space
+_INTEGER = re.compile(r"[+-]?[0-9]+")
+
+
+def _finite(text: str, tok: Token) -> float:
+    """Return the number ``text``; NaN and infinities (``1e999``) compare false with every
+    value, so a rule reading one would silently never fire: they are refused."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise InputError(f"{text!r} is not a number", line=tok.line, column=tok.column) from None
+    if not math.isfinite(value):
+        raise InputError(
+            f"{text!r} is not a finite number (NaN and infinities are refused)",
+            line=tok.line,
+            column=tok.column,
+        )
+    return value
+
+
 def _parser() -> Lark:
     return Lark(GRAMMAR, parser="lalr", propagate_positions=True, maybe_placeholders=True)
 
@@ -83,25 +107,28 @@ class _Build(Transformer):  # type: ignore[type-arg]
         return Variable(str(tok)[1:])
 
     def number(self, tok: Token) -> Literal:
-        return Literal(float(tok))
+        return Literal(_finite(str(tok), tok))
 
     def string(self, tok: Token, dtype: Token | None) -> Literal:
-        text = str(tok)[1:-1].encode().decode("unicode_escape")
-        if dtype is not None and local_name(str(dtype)) in (
-            "double",
-            "float",
-            "decimal",
-            "integer",
-            "int",
-        ):
-            try:
-                return Literal(float(text))
-            except ValueError:
+        try:  # non-Latin-1 characters survive unicode_escape as \\uXXXX escapes
+            text = str(tok)[1:-1].encode("latin-1", "backslashreplace").decode("unicode_escape")
+        except UnicodeDecodeError as exc:
+            raise InputError(
+                f"bad escape in string literal: {exc.reason}", line=tok.line, column=tok.column
+            ) from None
+        kind = local_name(str(dtype)) if dtype is not None else None
+        if kind in NUMERIC_TYPES:
+            if kind in ("integer", "int") and not _INTEGER.fullmatch(text):
+                raise InputError(f"{text!r} is not an integer", line=tok.line, column=tok.column)
+            return Literal(_finite(text, tok))
+        if kind == "boolean":
+            if text not in BOOLEANS:
                 raise InputError(
-                    f"{text!r} is not a number", line=tok.line, column=tok.column
-                ) from None
-        if dtype is not None and local_name(str(dtype)) == "boolean":
-            return Literal(text == "true")
+                    f"{text!r} is not a boolean (true, false, 1 or 0)",
+                    line=tok.line,
+                    column=tok.column,
+                )
+            return Literal(BOOLEANS[text])
         return Literal(text)
 
     def true(self) -> Literal:
@@ -324,8 +351,4 @@ def check_rule(rule: Rule, vocab: Vocabulary, source: str) -> None:
 
 def load_rules(path: Path) -> RuleSet:
     """Return the checked rule set of the file at ``path``."""
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise InputError(f"cannot read rules: {exc.strerror}", source=str(path)) from None
-    return parse_rules(text, str(path))
+    return parse_rules(read_text(path, "rules"), str(path))

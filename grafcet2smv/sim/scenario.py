@@ -10,6 +10,7 @@ import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from ..errors import InputError
+from ..textfile import read_text
 
 SCENARIO_FORMAT = "grafcet2smv/scenario@1"
 
@@ -175,11 +176,7 @@ def parse_scenario(text: str, source: str = "<scenario>") -> Scenario:
 
 def load_scenario(path: Path) -> Scenario:
     """Return the scenario in the YAML file at ``path``."""
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise InputError(f"cannot read scenario: {exc.strerror}", source=str(path)) from None
-    return parse_scenario(text, str(path))
+    return parse_scenario(read_text(path, "scenario"), str(path))
 
 
 def check_against_plan(
