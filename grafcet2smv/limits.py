@@ -9,5 +9,5 @@ chains (``a & b & ... & z``) are not nesting: parsers keep them shallow.
 
 from __future__ import annotations
 
-MAX_NESTING = 200
+MAX_NESTING = 100
 """Deepest nesting of operators in a CTL formula or a GRAFCET expression (docs/properties.md)."""

@@ -122,6 +122,42 @@ def settled(g: Grafcet) -> Expr:
     return disj(initial, idle)
 
 
+MAX_XML_DEPTH = 120
+"""Deepest MCC formula element the templates write (their macro recurses once per element)."""
+MAX_XML_ELEMENTS = 100_000
+"""Most elements in one written formula (``<->`` is written out, doubling its operands)."""
+
+
+def too_large(tree: dict[str, Any]) -> str:
+    """Return why the MCC XML of ``tree`` is too deep or too large to write ('' if it is not).
+
+    The tree shares the operands of an equivalence, so its written size is counted
+    over the shared nodes once each, without writing it."""
+    depth: dict[int, int] = {}
+    size: dict[int, int] = {}
+    stack: list[tuple[dict[str, Any], bool]] = [(tree, False)]
+    while stack:
+        node, done = stack.pop()
+        key = id(node)
+        if key in size:
+            continue
+        kids = node["children"]
+        if not done:
+            stack.append((node, True))
+            stack.extend((c, False) for c in kids if id(c) not in size)
+            continue
+        depth[key] = 1 + max((depth[id(c)] for c in kids), default=0)
+        size[key] = min(MAX_XML_ELEMENTS + 1, 1 + sum(size[id(c)] for c in kids))
+    if depth[id(tree)] > MAX_XML_DEPTH:
+        return (
+            f"its MCC formula nests {depth[id(tree)]} elements deep;"
+            f" the PNML export writes at most {MAX_XML_DEPTH}"
+        )
+    if size[id(tree)] > MAX_XML_ELEMENTS:
+        return f"its MCC formula has more than {MAX_XML_ELEMENTS} elements"
+    return ""
+
+
 def refusal(f: s.Formula) -> str:
     """Return why ``f`` cannot be exported to the net ('' if it can)."""
     subs = list(s.subformulas(f))
@@ -281,6 +317,10 @@ def export_pnml(
         kind = ("reachable" if isinstance(q.formula, s.EF) else "invariant") if reach else "ctl"
         suffix = ".ReachabilityCardinality.xml" if reach else ".CTLCardinality.xml"
         tree = formula_tree(relativise_settled(q.formula), g, n, settle)
+        why = too_large(tree)
+        if why:
+            refused.append(ExportedProperty(q.id, name, "", kind, "", why))
+            continue
         text = render("pnml/formula.xml.j2", {"tree": tree}, templates).strip()
         files[suffix].append(
             {"id": name, "description": xml_text(f"{q.id}: {q.text}"), "tree": tree}
