@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import math
 import re
+from functools import cache
 from pathlib import Path
 from typing import Any
 
@@ -97,7 +98,9 @@ def _finite(text: str, tok: Token) -> float:
     return value
 
 
+@cache
 def _parser() -> Lark:
+    """Return the parser, built once (building it takes longer than parsing a rule file)."""
     return Lark(GRAMMAR, parser="lalr", propagate_positions=True, maybe_placeholders=True)
 
 

@@ -1,10 +1,20 @@
-"""Run the real CLI in a subprocess, and check the shape of a bad-input answer."""
+"""Run the CLI, and check the shape of a bad-input answer.
+
+``cli`` runs ``main`` in this process: under pytest the stack is deeper than a
+user's run, so a walk that fits here fits there too; an exception that escapes
+``main`` (what a user would see as a traceback) fails the test. ``cli_process``
+runs a real ``python -m grafcet2smv`` for the exit status a shell sees.
+"""
 
 from __future__ import annotations
 
+import contextlib
+import io
 import subprocess
 import sys
 from pathlib import Path
+
+from grafcet2smv.cli.main import main
 
 ROOT = Path(__file__).resolve().parents[2]
 HANDOVER = str(ROOT / "examples" / "package_handover.json")
@@ -13,7 +23,15 @@ PRESS = ROOT / "examples" / "press_cell.grafcet.json"
 
 
 def cli(*args: str) -> tuple[int, str, str]:
-    """Return exit code, stdout and stderr of ``grafcet2smv ARGS`` (a fresh process: real stack)."""
+    """Return exit code, stdout and stderr of ``grafcet2smv ARGS``, run in this process."""
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        code = main(list(args))
+    return code, out.getvalue(), err.getvalue()
+
+
+def cli_process(*args: str) -> tuple[int, str, str]:
+    """Return exit code, stdout and stderr of ``python -m grafcet2smv ARGS`` (a fresh process)."""
     r = subprocess.run(
         [sys.executable, "-m", "grafcet2smv", *args],
         capture_output=True,

@@ -1,7 +1,4 @@
-"""Deep formulas and receptivities: past limits.MAX_NESTING a located error, never a RecursionError.
-
-Through the real CLI in a subprocess, so that the stack is the one a user's run has.
-"""
+"""Deep formulas and receptivities: past limits.MAX_NESTING a located error, never a RecursionError."""
 
 from __future__ import annotations
 
@@ -11,14 +8,14 @@ from pathlib import Path
 import pytest
 
 from grafcet2smv.limits import MAX_NESTING
-from tests.hostile.helpers import HANDOVER, PRESS, cli, no_crash, one_error
+from tests.hostile.helpers import HANDOVER, PRESS, cli, cli_process, no_crash, one_error
 
 
 @pytest.mark.parametrize(
     "formula", ["!" * 500 + "active(ugv_grab)", "AG " * 10_000 + "active(ugv_grab)"], ids=["500-not", "10000-AG"]
 )
 def test_deep_ctl_is_refused_at_its_column(formula: str) -> None:
-    code, _, err = cli("check", HANDOVER, "--ctl", formula)
+    code, _, err = cli_process("check", HANDOVER, "--ctl", formula)
     line = one_error(code, err, f"formula nested deeper than {MAX_NESTING} at column ", "--ctl #1")
     assert int(line.split("at column ")[1]) > 1
 
