@@ -1,65 +1,157 @@
-"""Return the plan files named by paths, folders and glob patterns, in a stable order."""
+"""Return the plan files named by paths, folders and glob patterns, in a stable order.
+
+A named file is always taken. Below a folder (or among a pattern's matches) a
+file is a *candidate* when its name could be a plan's: ``.json`` (except
+``.grafcet.json`` models and ``.sarif`` reports), ``.plan``, ``.tp``, or a
+``.txt`` that reads like a timepoint listing. A candidate is taken when it is
+a plan or looks like a broken one (JSON that does not parse, JSON that is not
+an object, an object with a plan key or a near-miss of one such as
+``misions``), so that its error is reported; any other candidate is *skipped*
+with the reason, never silently: the CLI prints a line for it, and with
+``--strict`` a skip is bad input (exit 2).
+"""
 
 from __future__ import annotations
 
+import difflib
 import glob
 import json
+import os
+import re
 from collections.abc import Iterable
+from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import InputError
 
 PLAN_SUFFIXES = (".json", ".plan", ".tp", ".txt")
-SKIP_SUFFIXES = (".grafcet.json", ".sarif", ".sarif.json")
+LISTING_SUFFIXES = (".plan", ".tp")  # always listings, below a folder too
+SKIP_SUFFIXES = (".grafcet.json", ".sarif", ".sarif.json")  # other documented kinds
 SKIP_DIRS = {".git", ".venv", "node_modules", "__pycache__", ".grafcet2smv-cache"}
+PLAN_KEYS = ("format", "vehicles", "missions", "safety_distance", "areas")
+PLAN_FORMAT_PREFIX = "grafcet2smv/plan"
+NEAR_MISS = 0.75  # difflib ratio from which a key reads as a misspelled plan key
+# the first significant line of a timepoint listing: a timepoint or a header directive
+LISTING_START = re.compile(r"\s*(\d+\s*:|(plan|safety_distance|vehicle|area)\s)")
+SNIFF_BYTES = 4096  # of a .txt, to recognise a listing
 
 
-def _is_plan_file(p: Path) -> bool:
+@dataclass(frozen=True)
+class Skipped:
+    """A candidate file that was not taken as a plan, and why."""
+
+    path: Path
+    reason: str
+
+
+@dataclass(frozen=True)
+class Found:
+    """The plans to verify, and the candidates skipped."""
+
+    plans: tuple[Path, ...]
+    skipped: tuple[Skipped, ...] = ()
+
+
+def _plan_like_keys(data: dict[object, object]) -> list[str]:
+    """Return the keys of ``data`` that are plan keys or near misses of one."""
+    out = []
+    for key in data:
+        if not isinstance(key, str):
+            continue
+        low = key.strip().lower()
+        if low in PLAN_KEYS or difflib.get_close_matches(low, PLAN_KEYS, 1, NEAR_MISS):
+            out.append(key)
+    return out
+
+
+def _json_verdict(p: Path) -> str | None:
+    """Return None if the JSON file ``p`` is to be verified, else why it is skipped."""
+    try:
+        data = json.loads(p.read_bytes())
+    except (OSError, ValueError, RecursionError):
+        return None  # unreadable or not JSON: taken, so that its error is reported
+    if not isinstance(data, dict):
+        return None  # a plan is an object: taken, so that the error says so
+    fmt = data.get("format")
+    if isinstance(fmt, str) and fmt.startswith(PLAN_FORMAT_PREFIX):
+        return None
+    if _plan_like_keys(data):
+        return None
+    keys = ", ".join(sorted(str(k) for k in data)[:5]) or "none"
+    return (
+        f"JSON object without plan keys ({', '.join(PLAN_KEYS[1:3])}); its keys: {keys}"
+        "; name the file to verify it"
+    )
+
+
+def _txt_verdict(p: Path) -> str | None:
+    """Return why the .txt file ``p`` is skipped if it reads like a listing, else None."""
+    try:
+        with p.open("rb") as f:
+            head = f.read(SNIFF_BYTES).decode("utf-8", errors="replace")
+    except OSError:
+        return None
+    for line in head.splitlines():
+        if not line.strip() or line.lstrip().startswith("#"):
+            continue
+        if LISTING_START.match(line):
+            return (
+                "reads like a timepoint listing, but below a folder only .plan and .tp"
+                " listings are verified; rename it or name the file"
+            )
+        return None
+    return None
+
+
+def classify(p: Path) -> tuple[bool, str | None]:
+    """Return (candidate, reason): whether ``p`` could be a plan, and why it is skipped (None:
+    it is taken)."""
     name = p.name
-    if name.endswith(SKIP_SUFFIXES) or name.startswith("."):
-        return False
-    if not name.endswith(PLAN_SUFFIXES):
-        return False
-    if name.endswith(".json"):
-        # a folder may hold other JSON files (reports, configs): those are valid JSON without
-        # missions; a file that does not even parse is taken, so that its error is reported
-        try:
-            data = json.loads(p.read_bytes())
-        except (OSError, ValueError):
-            return True
-        return (
-            not isinstance(data, dict)
-            or "missions" in data
-            or data.get("format") == "grafcet2smv/plan@1"
-        )
-    return name.endswith((".plan", ".tp"))
+    if name.endswith(SKIP_SUFFIXES) or not name.endswith(PLAN_SUFFIXES):
+        return False, None
+    if name.endswith(".txt"):
+        reason = _txt_verdict(p)
+        return reason is not None, reason
+    reason = _json_verdict(p) if name.endswith(".json") else None
+    if reason is None and name.startswith("."):
+        reason = "hidden file; name it to verify it"
+    return True, reason
 
 
 def _walk(folder: Path) -> list[Path]:
+    """Return the files below ``folder``, sorted, without descending into SKIP_DIRS."""
     found = []
-    for p in sorted(folder.rglob("*")):
-        if any(part in SKIP_DIRS for part in p.relative_to(folder).parts):
-            continue
-        if p.is_file() and _is_plan_file(p):
-            found.append(p)
-    return found
+    for root, dirs, files in os.walk(folder):
+        dirs[:] = [d for d in dirs if d not in SKIP_DIRS]
+        found.extend(Path(root) / f for f in files)
+    return sorted(found)
 
 
-def discover(args: Iterable[str]) -> list[Path]:
-    """Return the plans: files as given, plan files below folders, glob matches; no duplicates.
-
-    A named file is always taken (whatever its suffix); a folder contributes the
-    files that look like plans (``.json`` with missions, ``.plan``, ``.tp``); a
-    pattern that matches nothing, or a path that does not exist, is an error.
-    """
+def find_plans(args: Iterable[str]) -> Found:
+    """Return the plans (files as given, plans below folders, glob matches; no duplicates) and
+    the candidates skipped. A pattern that matches nothing, a path that does not exist, or a
+    folder with no plan is an error."""
     out: list[Path] = []
+    skipped: dict[Path, Skipped] = {}  # by resolved path
     seen: set[Path] = set()
 
     def add(p: Path) -> None:
         key = p.resolve()
+        skipped.pop(key, None)  # skipped below a folder, then named: taken
         if key not in seen:
             seen.add(key)
             out.append(p)
+
+    def consider(p: Path) -> None:
+        """Take ``p`` if it is a plan, record it as skipped if it is another candidate."""
+        if not p.is_file():
+            return  # a FIFO, a device, a dangling link: not a plan file
+        candidate, reason = classify(p)
+        if reason is None:
+            if candidate:
+                add(p)
+        elif p.resolve() not in seen:
+            skipped.setdefault(p.resolve(), Skipped(p, reason))
 
     for arg in args:
         if any(ch in arg for ch in "*?["):
@@ -70,19 +162,28 @@ def discover(args: Iterable[str]) -> list[Path]:
                 mp = Path(m)
                 if mp.is_dir():
                     for q in _walk(mp):
-                        add(q)
-                elif _is_plan_file(mp) or not mp.name.endswith(".json"):
-                    add(mp)
+                        consider(q)
+                elif mp.name.endswith(".json"):
+                    consider(mp)
+                elif mp.is_file() and not mp.name.endswith(SKIP_SUFFIXES):
+                    add(mp)  # a listing, or another suffix matched on purpose
             continue
         p = Path(arg)
         if p.is_dir():
-            plans = _walk(p)
-            if not plans:
-                raise InputError("the folder holds no plan files", source=arg)
-            for q in plans:
-                add(q)
+            before = (len(out), len(skipped))
+            for q in _walk(p):
+                consider(q)
+            if len(out) == before[0]:
+                new = list(skipped.values())[before[1] :]
+                why = f" ({len(new)} skipped, e.g. {new[0].path}: {new[0].reason})" if new else ""
+                raise InputError(f"the folder holds no plan files{why}", source=arg)
         elif p.exists():
             add(p)
         else:
             raise InputError("no such file or folder", source=arg)
-    return out
+    return Found(tuple(out), tuple(skipped.values()))
+
+
+def discover(args: Iterable[str]) -> list[Path]:
+    """Return the plans of ``find_plans`` (the skipped candidates are dropped)."""
+    return list(find_plans(args).plans)

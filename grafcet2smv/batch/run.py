@@ -10,7 +10,9 @@ from __future__ import annotations
 
 import hashlib
 import json
+import signal
 import sys
+import threading
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -60,6 +62,7 @@ class BatchResult:
     reports: tuple[PlanReport, ...]
     cached: int = 0
     checked: int = 0
+    warnings: tuple[str, ...] = ()  # about the run itself (the cache), one line each
 
     @property
     def bad_input(self) -> tuple[str, ...]:
@@ -128,7 +131,7 @@ def _from_worker(path: Path, res: RunResult, timeout: float | None) -> PlanRepor
             return decode_report(answer["report"])
         except (ValueError, KeyError, TypeError):
             pass
-    if isinstance(answer, dict) and "error" in answer:
+    if isinstance(answer, dict) and isinstance(answer.get("error"), dict):
         err = answer["error"]
         bad = err.get("exit_code") == EXIT_BAD_INPUT
         return _failure(path, Status.TOOL_ERROR, str(err.get("message")), res.time_s, bad)
@@ -139,6 +142,70 @@ def _from_worker(path: Path, res: RunResult, timeout: float | None) -> PlanRepor
 
 def _conclusive(r: PlanReport) -> bool:
     return all(o.status.conclusive or o.status == Status.UNSUPPORTED for o in r.outcomes)
+
+
+def not_a_plan(path: Path, reason: str) -> PlanReport:
+    """Return the bad-input report of a file that was skipped as not a plan (``--strict``)."""
+    return _failure(path, Status.TOOL_ERROR, f"{path}: skipped, not a plan: {reason}", 0.0, True)
+
+
+class BatchInterrupted(KeyboardInterrupt):
+    """The batch was stopped (Ctrl-C, SIGTERM) before every plan was verified; the plans that
+    finished are in the cache."""
+
+    def __init__(self, finished: int, total: int, cached: bool, signum: int) -> None:
+        super().__init__(f"{finished} of {total} plans finished")
+        self.finished = finished
+        self.total = total
+        self.cached = cached
+        self.signum = signum
+
+
+def _cache_keys(
+    plans: Sequence[Path], vopts: VerifyOptions, cache: ResultCache
+) -> dict[Path, str]:
+    """Return the cache key of each readable plan."""
+    from ..check.base import get_checker
+    from ..resources import asset_dir
+
+    library = Path(vopts.library) if vopts.library else asset_dir("properties")
+    lib_digest = tree_digest(library) + code_digest()
+    try:
+        version = get_checker(vopts.backend).available().version
+    except Exception:  # a backend that cannot say its version: keyed as unknown
+        version = "?"
+    opts_key = {k: v for k, v in vars(vopts).items() if k not in ("library", "jobs")}
+    keys = {}
+    for p in plans:
+        try:
+            data = p.read_bytes()
+        except OSError:
+            continue  # unreadable: the worker reports it
+        keys[p] = cache_key(data, lib_digest, vopts.backend, version, {**opts_key, "path": str(p)})
+    return keys
+
+
+def _cached_reports(
+    plans: Sequence[Path], keys: dict[Path, str], cache: ResultCache
+) -> dict[Path, PlanReport]:
+    """Return the reports the cache holds for ``plans`` (entries that check out only)."""
+    reports = {}
+    for p in plans:
+        if p not in keys:
+            continue
+        hit = cache.get(keys[p], str(p))
+        if hit is None:
+            continue
+        try:
+            report = decode_report(hit)
+        except (ValueError, KeyError, TypeError, AttributeError, IndexError):
+            cache.reject(keys[p], str(p), "does not decode")
+            continue
+        if report.path != str(p) or not report.outcomes:
+            cache.reject(keys[p], str(p), "is not a report of this plan")
+            continue
+        reports[p] = report
+    return reports
 
 
 def verify_many(
@@ -152,71 +219,54 @@ def verify_many(
 
     ``in_process`` verifies in this process instead of workers (one plan, no
     wall-clock timeout: the CLI's fast path); bad input is then raised, not reported.
+    Each plan's report goes into the cache as soon as it is known, so that an
+    interruption (BatchInterrupted) keeps what finished.
     """
-    from ..check.base import get_checker
-    from ..resources import asset_dir
-
     vopts = options.verify if in_process else replace(options.verify, jobs=1)
     cache = ResultCache(options.cache_dir) if options.cache_dir else None
-    keys: dict[Path, str] = {}
-    if cache is not None:
-        library = Path(vopts.library) if vopts.library else asset_dir("properties")
-        lib_digest = tree_digest(library) + code_digest()
-        try:
-            version = get_checker(vopts.backend).available().version
-        except Exception:  # an unknown backend is reported by the workers
-            version = "?"
-        opts_key = {k: v for k, v in vars(vopts).items() if k not in ("library", "jobs")}
-        for p in plans:
-            try:
-                keys[p] = cache_key(p.read_bytes(), lib_digest, vopts.backend, version, opts_key)
-            except OSError:
-                pass  # unreadable: the worker reports it
-    reports: dict[Path, PlanReport] = {}
-    todo: list[Path] = []
-    for p in plans:
-        hit = cache.get(keys[p]) if cache is not None and p in keys else None
-        if hit is not None:
-            try:
-                reports[p] = replace(decode_report(hit), path=str(p))
-                continue
-            except (ValueError, KeyError, TypeError):
-                pass
-        todo.append(p)
+    keys = _cache_keys(plans, vopts, cache) if cache is not None and cache.readable else {}
+    reports = _cached_reports(plans, keys, cache) if cache is not None else {}
+    todo = [p for p in plans if p not in reports]
     cached = len(reports)
-    done = [0]
+    lock = threading.Lock()
 
-    def finished(p: Path, res: RunResult) -> None:
-        done[0] += 1
-        if progress:
-            progress(done[0], len(todo), f"verified {p}")
+    def keep(p: Path, report: PlanReport) -> None:
+        report = replace(report, path=str(p))
+        with lock:
+            reports[p] = report
+            done = len(reports) - cached
+        if cache is not None and p in keys and not is_bad_input(report) and _conclusive(report):
+            cache.put(keys[p], str(p), encode_report(report))
+        if progress and not in_process:
+            progress(done, len(todo), f"verified {p}")
 
     worker_opts = replace(vopts, timeout=vopts.timeout or options.timeout)
     if todo and not in_process:
         from ..library.load import load_library
 
         load_library(Path(vopts.library) if vopts.library else None)  # one error, not one per plan
-    if in_process:
-        from ..verify import verify_plan
+    try:
+        if in_process:
+            from ..verify import verify_plan
 
-        results = []
-        for p in todo:
-            report = verify_plan(p, vopts, progress=progress)
-            results.append((p, report))
-    else:
-        runs = run_workers(
-            todo,
-            lambda _: [sys.executable, "-m", "grafcet2smv.batch.worker"],
-            jobs=options.jobs or default_jobs(),
-            timeout=options.timeout or 24 * 3600.0,
-            stdin_of=lambda p: job(str(p), worker_opts),
-            on_done=finished,
-        )
-        results = [(p, _from_worker(p, res, options.timeout)) for p, res in runs]
-    for p, report in results:
-        report = replace(report, path=str(p))
-        reports[p] = report
-        if cache is not None and p in keys and not is_bad_input(report) and _conclusive(report):
-            cache.put(keys[p], encode_report(report))
+            for p in todo:
+                keep(p, verify_plan(p, vopts, progress=progress))
+        else:
+            run_workers(
+                todo,
+                lambda _: [sys.executable, "-m", "grafcet2smv.batch.worker"],
+                jobs=options.jobs or default_jobs(),
+                timeout=options.timeout or 24 * 3600.0,
+                stdin_of=lambda p: job(str(p), worker_opts),
+                on_done=lambda p, res: keep(p, _from_worker(p, res, options.timeout)),
+            )
+    except KeyboardInterrupt as exc:
+        raise BatchInterrupted(
+            len(reports) - cached,
+            len(todo),
+            cache is not None and cache.writable,
+            getattr(exc, "signum", signal.SIGINT),
+        ) from exc
     ordered = tuple(reports[p] for p in sorted(reports, key=lambda q: q.as_posix()))
-    return BatchResult(ordered, cached, len(todo))
+    warnings = tuple(cache.problems) if cache is not None else ()
+    return BatchResult(ordered, cached, len(todo), warnings)

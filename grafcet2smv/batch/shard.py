@@ -8,6 +8,7 @@ shards together cover every plan exactly once.
 from __future__ import annotations
 
 import hashlib
+import re
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -16,11 +17,10 @@ from ..errors import InputError
 
 def parse_shard(text: str) -> tuple[int, int]:
     """Return (K, N) of ``K/N`` with 1 <= K <= N."""
-    try:
-        k_text, n_text = text.split("/")
-        k, n = int(k_text), int(n_text)
-    except ValueError:
-        raise InputError(f"--shard takes K/N, e.g. 1/4, not {text!r}") from None
+    m = re.fullmatch(r"([0-9]{1,9})/([0-9]{1,9})", text)  # no signs, spaces or other digits
+    if m is None:
+        raise InputError(f"--shard takes K/N with whole numbers, e.g. 1/4, not {text!r}")
+    k, n = int(m.group(1)), int(m.group(2))
     if not 1 <= k <= n:
         raise InputError(f"--shard {text}: K must be between 1 and N")
     return k, n

@@ -18,6 +18,7 @@ import shutil
 import signal
 import subprocess
 import tempfile
+import threading
 import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -27,6 +28,7 @@ from typing import IO
 MAX_OUTPUT = 64 * 1024 * 1024  # bytes kept of each stream (the head: verdicts come first)
 KILL_GRACE_S = 2.0  # between SIGTERM and SIGKILL
 TAIL_CHARS = 2000  # of each stream in describe()
+CANCEL_POLL_S = 0.05  # how often a cancellable run looks at its cancel event
 
 
 @dataclass(frozen=True)
@@ -42,11 +44,14 @@ class RunResult:
     missing: bool = False  # the binary was not found
     error: str = ""  # could not be started (permission, exec format...), in words
     truncated: bool = False  # an output stream was longer than MAX_OUTPUT and was cut
+    cancelled: bool = False  # stopped (process group killed) because ``cancel`` was set
 
     @property
     def ok(self) -> bool:
         """Return True if the process ran to completion with exit code 0."""
-        return self.returncode == 0 and not (self.timed_out or self.missing or self.error)
+        return self.returncode == 0 and not (
+            self.timed_out or self.missing or self.error or self.cancelled
+        )
 
     def describe(self) -> str:
         """Return the command, how it ended, and the tails of stdout and stderr (for messages)."""
@@ -57,6 +62,8 @@ class RunResult:
             lines.append(f"could not start: {self.error}")
         elif self.timed_out:
             lines.append(f"timed out after {self.time_s:.1f} s (process group killed)")
+        elif self.cancelled:
+            lines.append(f"cancelled after {self.time_s:.1f} s (process group killed)")
         else:
             lines.append(f"exit code: {self.returncode} after {self.time_s:.2f} s")
         for name, text in (("stdout", self.stdout), ("stderr", self.stderr)):
@@ -101,6 +108,22 @@ def _kill_group(proc: subprocess.Popen[bytes]) -> None:
     proc.wait()
 
 
+def _wait_or_cancel(proc: subprocess.Popen[bytes], deadline: float, cancel: threading.Event) -> bool:
+    """Wait for ``proc`` until ``deadline`` (raise TimeoutExpired past it); return True as soon
+    as ``cancel`` is set, False when the process exited."""
+    while True:
+        if cancel.is_set():
+            return True
+        left = deadline - time.monotonic()
+        if left <= 0:
+            raise subprocess.TimeoutExpired(proc.args, 0)
+        try:
+            proc.wait(timeout=min(left, CANCEL_POLL_S))
+            return False
+        except subprocess.TimeoutExpired:
+            continue
+
+
 def run(
     argv: Sequence[str],
     *,
@@ -109,8 +132,12 @@ def run(
     env: Mapping[str, str] | None = None,
     stdin: str | None = None,
     max_output: int = MAX_OUTPUT,
+    cancel: threading.Event | None = None,
 ) -> RunResult:
-    """Return the result of running ``argv`` (no shell) with a timeout, in its own process group."""
+    """Return the result of running ``argv`` (no shell) with a timeout, in its own process group.
+
+    When ``cancel`` is given and gets set (by another thread), the process group
+    is killed at once and the result is ``cancelled``."""
     args = tuple(str(a) for a in argv)
     if not args:
         return RunResult(args, None, error="empty command line")
@@ -144,9 +171,14 @@ def run(
             return RunResult(args, None, error=f"permission denied: {exc.filename or args[0]}")
         except OSError as exc:
             return RunResult(args, None, error=f"{exc.strerror or exc}: {args[0]}")
-        timed_out = False
+        timed_out = cancelled = False
         try:
-            proc.wait(timeout=max(timeout, 0.0))
+            if cancel is None:
+                proc.wait(timeout=max(timeout, 0.0))
+            else:
+                cancelled = _wait_or_cancel(proc, start + max(timeout, 0.0), cancel)
+                if cancelled:
+                    _kill_group(proc)
         except subprocess.TimeoutExpired:
             timed_out = True
             _kill_group(proc)
@@ -165,12 +197,13 @@ def run(
         stderr, cut_err = _read_bounded(err, max_output)
     return RunResult(
         args,
-        None if timed_out else proc.returncode,
+        None if timed_out or cancelled else proc.returncode,
         stdout,
         stderr,
         elapsed,
         timed_out=timed_out,
         truncated=cut_out or cut_err,
+        cancelled=cancelled,
     )
 
 

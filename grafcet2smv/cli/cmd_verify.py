@@ -117,23 +117,14 @@ def verify(
         "--its",
         help="ITS-Tools: its-reach/its-ctl or their folder (else $GRAFCET2SMV_ITS, PATH).",
     ),
+    strict: bool = typer.Option(False, "--strict", help="Every warning is an error (exit 2)."),
 ) -> None:
     """Verify plans against the property library (exit 0 hold, 1 violated, 2 input, 3 unknown)."""
-    from ..check.base import ASSUMPTIONS
-    from ..errors import InputError
-    from ..report import FORMATS
     from ..verify import VerifyOptions, exit_code
-    from ..verify.model import ENGINES
     from .common import use_binaries
 
     use_binaries(nusmv, nuxmv, its)
-
-    if fmt not in FORMATS:
-        raise InputError(f"--format must be one of {', '.join(FORMAT_NAMES)}, not {fmt!r}")
-    if engine not in ENGINES:
-        raise InputError(f"--engine must be one of {', '.join(ENGINES)}, not {engine!r}")
-    if assume is not None and assume not in ASSUMPTIONS:
-        raise InputError(f"--assume must be one of {', '.join(ASSUMPTIONS)}, not {assume!r}")
+    shard_k_n = _check_options(fmt, engine, assume, backend, timeout, shard)
     opts = VerifyOptions(
         library=str(library) if library else None,
         properties=tuple(prop),
@@ -145,37 +136,115 @@ def verify(
         jobs=jobs if jobs and len(plans) == 1 else 1,
     )
     from ..batch.changed import select_changed
-    from ..batch.discover import discover
-    from ..batch.run import BatchOptions, verify_many
-    from ..batch.shard import parse_shard, select_shard
+    from ..batch.discover import find_plans
+    from ..batch.run import BatchOptions, not_a_plan
+    from ..batch.shard import select_shard
 
-    paths = discover(plans)
+    found = find_plans(plans)
+    paths = list(found.plans)
+    skipped = {s.path: s.reason for s in found.skipped}
     if changed_since:
         paths = select_changed(paths, changed_since)
-    if shard:
-        k, n = parse_shard(shard)
-        paths = select_shard(paths, k, n)
-    if not paths:
+        skipped = {p: skipped[p] for p in select_changed(list(skipped), changed_since)}
+    if shard_k_n:
+        paths = select_shard(paths, *shard_k_n)
+        skipped = {p: skipped[p] for p in select_shard(list(skipped), *shard_k_n)}
+    for p, reason in skipped.items():  # never silently: a line each, an error with --strict
+        line = f"{p}: skipped, not a plan: {reason}"
+        typer.echo(f"error: {line}", err=True) if strict else warn(line)
+    if not paths and not (strict and skipped):
         warn("no plan to verify" + (" (none changed)" if changed_since else ""))
     batch = BatchOptions(
         verify=opts,
         jobs=jobs or 0,
         timeout=timeout,
         cache_dir=None if no_cache else cache,
-        shard=parse_shard(shard) if shard else None,
+        shard=shard_k_n,
         changed_since=changed_since,
     )
-    single = len(paths) == 1 and timeout is None
-    bar, update = _progress()
-    with bar:
-        result = verify_many(paths, batch, in_process=single, progress=update)
+    result = _run(paths, batch, single=len(paths) == 1 and timeout is None)
+    for w in result.warnings:
+        warn(w)
     reports = list(result.reports)
+    if strict:  # a file that looks like a plan and was not verified is bad input
+        reports.extend(not_a_plan(p, reason) for p, reason in skipped.items())
+        reports.sort(key=lambda r: Path(r.path).as_posix())
     if fmt != "text":
         for r in reports:
             for w in r.warnings:
                 warn(w)
+    from ..report import FORMATS
+
     write_output(FORMATS[fmt](reports), output)
     raise typer.Exit(exit_code(reports))
+
+
+def _check_options(
+    fmt: str,
+    engine: str,
+    assume: str | None,
+    backend: str,
+    timeout: float | None,
+    shard: str | None,
+) -> tuple[int, int] | None:
+    """Validate the option values once, before any work (InputError, exit 2); return the
+    shard (K, N) if one is asked for."""
+    import math
+
+    from ..batch.shard import parse_shard
+    from ..check.base import ASSUMPTIONS, REGISTRY
+    from ..errors import InputError
+    from ..report import FORMATS
+    from ..verify.model import ENGINES
+
+    if fmt not in FORMATS:
+        raise InputError(f"--format must be one of {', '.join(FORMAT_NAMES)}, not {fmt!r}")
+    if engine not in ENGINES:
+        raise InputError(f"--engine must be one of {', '.join(ENGINES)}, not {engine!r}")
+    if assume is not None and assume not in ASSUMPTIONS:
+        raise InputError(f"--assume must be one of {', '.join(ASSUMPTIONS)}, not {assume!r}")
+    if backend not in REGISTRY:
+        raise InputError(f"--backend: unknown backend {backend!r}; known: {', '.join(REGISTRY)}")
+    if timeout is not None and not (math.isfinite(timeout) and timeout > 0):
+        raise InputError(f"--timeout must be a positive, finite number of seconds, not {timeout:g}")
+    return parse_shard(shard) if shard is not None else None
+
+
+def _run(paths: list[Path], batch: Any, single: bool) -> Any:
+    """Return the batch's result; on Ctrl-C or SIGTERM, stop the workers at once, keep what
+    finished in the cache, and exit 128 + the signal number."""
+    import signal
+
+    from ..batch.run import BatchInterrupted, verify_many
+
+    def terminated(signum: int, frame: object) -> None:
+        exc = KeyboardInterrupt()
+        exc.signum = signum  # type: ignore[attr-defined]
+        raise exc
+
+    import threading
+
+    stops = (
+        [s for s in (signal.SIGTERM, signal.SIGHUP) if signal.getsignal(s) is signal.SIG_DFL]
+        if threading.current_thread() is threading.main_thread()
+        else []
+    )
+    before = {s: signal.signal(s, terminated) for s in stops}
+    bar, update = _progress()
+    try:
+        with bar:
+            return verify_many(paths, batch, in_process=single, progress=update)
+    except BatchInterrupted as exc:
+        kept = " (kept in the cache)" if exc.cached and exc.finished else ""
+        typer.echo(
+            f"error: interrupted by {signal.Signals(exc.signum).name}: {exc.finished} of"
+            f" {exc.total} plans finished{kept}; no report written",
+            err=True,
+        )
+        raise typer.Exit(128 + exc.signum) from None
+    finally:
+        for s, handler in before.items():
+            signal.signal(s, handler)
 
 
 def register(app: typer.Typer) -> None:

@@ -88,11 +88,15 @@ def test_cache_key_changes_with_each_input(tmp_path):
 
 def test_cache_round_trip_and_damaged_entries(tmp_path):
     cache = ResultCache(tmp_path / "c")
-    assert cache.get("ab" * 32) is None
-    cache.put("ab" * 32, {"plan": "x", "results": [1]})
-    assert cache.get("ab" * 32) == {"plan": "x", "results": [1]}
+    assert cache.get("ab" * 32, "x.json") is None
+    cache.put("ab" * 32, "x.json", {"plan": "x", "results": [1]})
+    assert cache.get("ab" * 32, "x.json") == {"plan": "x", "results": [1]}
+    assert cache.problems == []
+    assert cache.get("ab" * 32, "y.json") is None  # made for another path
+    assert len(cache.problems) == 1 and "computed for 'x.json'" in cache.problems[0]
     next((tmp_path / "c").rglob("*.json")).write_text("{truncated")
-    assert cache.get("ab" * 32) is None
+    assert cache.get("ab" * 32, "x.json") is None
+    assert len(cache.problems) == 2 and "not JSON" in cache.problems[1]
 
 
 def test_changed_since(tmp_path):
