@@ -58,6 +58,7 @@ def cache_key(
 
 
 ENTRY_FORMAT = "grafcet2smv/cache-entry@2"
+FOLDER_WIDE = {errno.EROFS, errno.ENOSPC, errno.EDQUOT, errno.EACCES}  # no entry will go in
 
 
 def entry_digest(key: str, path: str, report: Mapping[str, Any]) -> str:
@@ -146,25 +147,23 @@ class ResultCache:
             "report": report,
         }
         target = self._path(key)
-        tmp: str | None = None
         try:
             target.parent.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:  # the folder as a whole is unusable: say it once, stop trying
+            self._unwritable(exc)
+            return
+        tmp: str | None = None
+        try:
             fd, tmp = tempfile.mkstemp(dir=target.parent, suffix=".tmp")
             with os.fdopen(fd, "w", encoding="utf-8") as f:
                 json.dump(entry, f, sort_keys=True)
             os.replace(tmp, target)
             tmp = None
         except OSError as exc:
-            what = exc.strerror or str(exc)
-            if isinstance(exc, (PermissionError, NotADirectoryError, FileExistsError)) or (
-                exc.errno in (errno.EROFS, errno.ENOSPC, errno.EDQUOT)
-            ):
-                # the folder as a whole is unusable: say it once, stop trying
-                self.writable = False
-                self._problem(
-                    f"cannot write to the cache {self.folder} ({what}); results are not stored"
-                )
-            else:
+            if isinstance(exc, PermissionError) or exc.errno in FOLDER_WIDE:
+                self._unwritable(exc)
+            else:  # this entry only (its path is a folder, say): the others may still go in
+                what = exc.strerror or str(exc)
                 self._problem(f"cannot store cache entry {target} ({what}); {path} is not cached")
         finally:
             if tmp is not None:
@@ -172,6 +171,13 @@ class ResultCache:
                     os.unlink(tmp)
                 except OSError:
                     pass
+
+    def _unwritable(self, exc: OSError) -> None:
+        self.writable = False
+        self._problem(
+            f"cannot write to the cache {self.folder} ({exc.strerror or exc}); results are not"
+            " stored"
+        )
 
 
 def _entry_problem(data: object, key: str, path: str) -> str | None:
@@ -185,8 +191,10 @@ def _entry_problem(data: object, key: str, path: str) -> str | None:
     report = data.get("report")
     digest = data.get("digest")
     stored_path = data.get("path")
-    if not isinstance(report, dict) or not isinstance(digest, str) or not isinstance(
-        stored_path, str
+    if (
+        not isinstance(report, dict)
+        or not isinstance(digest, str)
+        or not isinstance(stored_path, str)
     ):
         return "lacks its report, path or digest"
     if digest != entry_digest(key, stored_path, report):

@@ -120,7 +120,7 @@ def classify(p: Path) -> tuple[bool, str | None]:
 
 def _walk(folder: Path) -> list[Path]:
     """Return the files below ``folder``, sorted, without descending into SKIP_DIRS."""
-    found = []
+    found: list[Path] = []
     for root, dirs, files in os.walk(folder):
         dirs[:] = [d for d in dirs if d not in SKIP_DIRS]
         found.extend(Path(root) / f for f in files)

@@ -161,9 +161,7 @@ class BatchInterrupted(KeyboardInterrupt):
         self.signum = signum
 
 
-def _cache_keys(
-    plans: Sequence[Path], vopts: VerifyOptions, cache: ResultCache
-) -> dict[Path, str]:
+def _cache_keys(plans: Sequence[Path], vopts: VerifyOptions, cache: ResultCache) -> dict[Path, str]:
     """Return the cache key of each readable plan."""
     from ..check.base import get_checker
     from ..resources import asset_dir

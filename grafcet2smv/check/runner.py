@@ -108,7 +108,9 @@ def _kill_group(proc: subprocess.Popen[bytes]) -> None:
     proc.wait()
 
 
-def _wait_or_cancel(proc: subprocess.Popen[bytes], deadline: float, cancel: threading.Event) -> bool:
+def _wait_or_cancel(
+    proc: subprocess.Popen[bytes], deadline: float, cancel: threading.Event
+) -> bool:
     """Wait for ``proc`` until ``deadline`` (raise TimeoutExpired past it); return True as soon
     as ``cancel`` is set, False when the process exited."""
     while True:
