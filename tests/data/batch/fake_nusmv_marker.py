@@ -15,5 +15,9 @@ if model.exists() and "HANG_HERE" in model.read_text(errors="replace"):
         Path(pids).write_text(f"{os.getpid()} {child.pid}")
     time.sleep(300)
     sys.exit(0)
-fake = Path(__file__).resolve().parents[1] / "backends" / "fake_nusmv.py"
+# FAKE_NUSMV_SCRIPT: where fake_nusmv.py is, for a copy of this file made elsewhere
+fake = Path(
+    os.environ.get("FAKE_NUSMV_SCRIPT")
+    or Path(__file__).resolve().parents[1] / "backends" / "fake_nusmv.py"
+)
 os.execv(sys.executable, [sys.executable, str(fake), *sys.argv[1:]])
