@@ -35,7 +35,7 @@ def merge(
     texts = []
     for p in reports:
         try:
-            texts.append((str(p), p.read_text(encoding="utf-8")))
+            texts.append((str(p), p.read_bytes()))  # merge_reports decodes and says why not
         except OSError as exc:
             raise InputError(f"cannot read: {exc.strerror}", source=str(p)) from None
     merged = merge_reports(texts)

@@ -143,7 +143,7 @@ def verify(
     found = find_plans(plans)
     paths = list(found.plans)
     skipped = {s.path: s.reason for s in found.skipped}
-    if changed_since:
+    if changed_since is not None:
         paths = select_changed(paths, changed_since)
         skipped = {p: skipped[p] for p in select_changed(list(skipped), changed_since)}
     if shard_k_n:
@@ -153,7 +153,7 @@ def verify(
         line = f"{p}: skipped, not a plan: {reason}"
         typer.echo(f"error: {line}", err=True) if strict else warn(line)
     if not paths and not (strict and skipped):
-        warn("no plan to verify" + (" (none changed)" if changed_since else ""))
+        warn("no plan to verify" + (" (none changed)" if changed_since is not None else ""))
     batch = BatchOptions(
         verify=opts,
         jobs=jobs or 0,
