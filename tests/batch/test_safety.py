@@ -6,7 +6,6 @@ and `report merge` of something that is not a report is bad input."""
 import json
 import os
 import shutil
-import stat
 import subprocess
 import sys
 import tempfile
