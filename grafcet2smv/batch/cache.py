@@ -130,6 +130,11 @@ class ResultCache:
         report: dict[str, Any] = data["report"]
         return report
 
+    def reject_all(self, why: str) -> None:
+        """Record that no entry can be keyed (``why``): the run goes on without the cache."""
+        self.readable = self.writable = False
+        self._problem(f"{why}; running without the cache")
+
     def reject(self, key: str, path: str, why: str) -> None:
         """Record that the entry of ``key`` checked out but could not be used."""
         self._problem(f"cache entry {self._path(key)} {why}; verifying {path} again")

@@ -2,7 +2,8 @@
 
 A named file is always taken. Below a folder (or among a pattern's matches) a
 file is a *candidate* when its name could be a plan's: ``.json`` (except
-``.grafcet.json`` models and ``.sarif`` reports), ``.plan``, ``.tp``, or a
+``.grafcet.json`` models, ``.sarif`` reports and JSON whose ``format`` names
+another grafcet2smv document, such as a verify report), ``.plan``, ``.tp``, or a
 ``.txt`` that reads like a timepoint listing. A candidate is taken when it is
 a plan or looks like a broken one (JSON that does not parse, JSON that is not
 an object, an object with a plan key or a near-miss of one such as
@@ -28,9 +29,12 @@ PLAN_SUFFIXES = (".json", ".plan", ".tp", ".txt")
 LISTING_SUFFIXES = (".plan", ".tp")  # always listings, below a folder too
 SKIP_SUFFIXES = (".grafcet.json", ".sarif", ".sarif.json")  # other documented kinds
 SKIP_DIRS = {".git", ".venv", "node_modules", "__pycache__", ".grafcet2smv-cache"}
-PLAN_KEYS = ("format", "vehicles", "missions", "safety_distance", "areas")
-PLAN_FORMAT_PREFIX = "grafcet2smv/plan"
-NEAR_MISS = 0.75  # difflib ratio from which a key reads as a misspelled plan key
+PLAN_KEYS = ("vehicles", "missions", "safety_distance", "areas")  # a plan's own top-level keys
+NEAR_MISS_KEYS = ("vehicles", "missions", "safety_distance")  # whose misspellings count
+PLAN_FORMAT_PREFIX = "grafcet2smv/plan"  # a "format" naming another kind: a report, not a plan
+OWN_FORMAT_PREFIX = "grafcet2smv/"  # e.g. grafcet2smv/verify@1: a report this tool wrote
+OWN_KIND = ""  # the reason of such a file: not a candidate at all
+NEAR_MISS = 0.85  # difflib ratio from which a key reads as a misspelling (misions, vehicle)
 # the first significant line of a timepoint listing: a timepoint or a header directive
 LISTING_START = re.compile(r"\s*(\d+\s*:|(plan|safety_distance|vehicle|area)\s)")
 SNIFF_BYTES = 4096  # of a .txt, to recognise a listing
@@ -59,13 +63,14 @@ def _plan_like_keys(data: dict[object, object]) -> list[str]:
         if not isinstance(key, str):
             continue
         low = key.strip().lower()
-        if low in PLAN_KEYS or difflib.get_close_matches(low, PLAN_KEYS, 1, NEAR_MISS):
+        if low in PLAN_KEYS or difflib.get_close_matches(low, NEAR_MISS_KEYS, 1, NEAR_MISS):
             out.append(key)
     return out
 
 
 def _json_verdict(p: Path) -> str | None:
-    """Return None if the JSON file ``p`` is to be verified, else why it is skipped."""
+    """Return None if the JSON file ``p`` is to be verified, OWN_KIND if it is one of
+    grafcet2smv's own other documents (a verify report), else why it is skipped."""
     try:
         data = json.loads(p.read_bytes())
     except (OSError, ValueError, RecursionError):
@@ -77,9 +82,11 @@ def _json_verdict(p: Path) -> str | None:
         return None
     if _plan_like_keys(data):
         return None
+    if isinstance(fmt, str) and fmt.startswith(OWN_FORMAT_PREFIX):
+        return OWN_KIND
     keys = ", ".join(sorted(str(k) for k in data)[:5]) or "none"
     return (
-        f"JSON object without plan keys ({', '.join(PLAN_KEYS[1:3])}); its keys: {keys}"
+        f"JSON object without plan keys ({', '.join(PLAN_KEYS[:2])}); its keys: {keys}"
         "; name the file to verify it"
     )
 
@@ -113,6 +120,8 @@ def classify(p: Path) -> tuple[bool, str | None]:
         reason = _txt_verdict(p)
         return reason is not None, reason
     reason = _json_verdict(p) if name.endswith(".json") else None
+    if reason == OWN_KIND:
+        return False, None
     if reason is None and name.startswith("."):
         reason = "hidden file; name it to verify it"
     return True, reason

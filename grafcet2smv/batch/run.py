@@ -167,7 +167,11 @@ def _cache_keys(plans: Sequence[Path], vopts: VerifyOptions, cache: ResultCache)
     from ..resources import asset_dir
 
     library = Path(vopts.library) if vopts.library else asset_dir("properties")
-    lib_digest = tree_digest(library) + code_digest()
+    try:
+        lib_digest = tree_digest(library) + code_digest()
+    except OSError as exc:  # the library's own error, if any, comes from loading it
+        cache.reject_all(f"cannot read {exc.filename or library} to key the cache")
+        return {}
     try:
         version = get_checker(vopts.backend).available().version
     except Exception:  # a backend that cannot say its version: keyed as unknown

@@ -71,7 +71,8 @@ def test_a_plan_with_a_misspelled_key_in_a_folder_is_bad_input_as_when_named(tmp
 
 def test_every_skipped_candidate_gets_a_line_and_strict_makes_it_bad_input(tmp_path):
     write(tmp_path / "plans" / "good.json", GOOD)
-    write(tmp_path / "plans" / "config.json", {"name": "tool", "version": 3})
+    write(tmp_path / "plans" / "config.json", {"name": "tool", "permissions": ["read"]})
+    write(tmp_path / "plans" / "last.json", {"format": "grafcet2smv/verify@1", "plans": []})
     write(tmp_path / "plans" / "notes.txt", "# planner output\n0: start a\n")
     write(tmp_path / "plans" / "README.txt", "Plans of the yard.\n")  # prose: not a candidate
     write(tmp_path / "plans" / ".draft.json", GOOD)
@@ -84,7 +85,7 @@ def test_every_skipped_candidate_gets_a_line_and_strict_makes_it_bad_input(tmp_p
         "plans/notes.txt",
     ]
     assert all(line.startswith("warning: ") for line in skipped)
-    assert "README" not in res.stderr
+    assert "README" not in res.stderr and "last.json" not in res.stderr  # a report we wrote
     assert list(plans_of(res.stdout)) == ["plans/good.json"]
     # a glob match is not dropped silently either
     globbed = cli(tmp_path, "verify", "plans/*.json", "--no-cache", "-f", "json")
