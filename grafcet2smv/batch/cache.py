@@ -139,11 +139,12 @@ class ResultCache:
         """Record that the entry of ``key`` checked out but could not be used."""
         self._problem(f"cache entry {self._path(key)} {why}; verifying {path} again")
 
-    def put(self, key: str, path: str, report: Mapping[str, Any]) -> None:
+    def put(self, key: str, path: str, report: Mapping[str, Any]) -> bool:
         """Store ``report`` for the plan at ``path`` under ``key``, atomically (a concurrent
-        reader sees all or nothing); a failure is recorded, never raised."""
+        reader sees all or nothing); return True if it was stored. A failure is recorded,
+        never raised."""
         if not self.writable:
-            return
+            return False
         entry = {
             "format": ENTRY_FORMAT,
             "key": key,
@@ -156,7 +157,7 @@ class ResultCache:
             target.parent.mkdir(parents=True, exist_ok=True)
         except OSError as exc:  # the folder as a whole is unusable: say it once, stop trying
             self._unwritable(exc)
-            return
+            return False
         tmp: str | None = None
         try:
             fd, tmp = tempfile.mkstemp(dir=target.parent, suffix=".tmp")
@@ -164,12 +165,14 @@ class ResultCache:
                 json.dump(entry, f, sort_keys=True)
             os.replace(tmp, target)
             tmp = None
+            return True
         except OSError as exc:
             if isinstance(exc, PermissionError) or exc.errno in FOLDER_WIDE:
                 self._unwritable(exc)
             else:  # this entry only (its path is a folder, say): the others may still go in
                 what = exc.strerror or str(exc)
                 self._problem(f"cannot store cache entry {target} ({what}); {path} is not cached")
+            return False
         finally:
             if tmp is not None:
                 try:

@@ -153,11 +153,11 @@ class BatchInterrupted(KeyboardInterrupt):
     """The batch was stopped (Ctrl-C, SIGTERM) before every plan was verified; the plans that
     finished are in the cache."""
 
-    def __init__(self, finished: int, total: int, cached: bool, signum: int) -> None:
-        super().__init__(f"{finished} of {total} plans finished")
+    def __init__(self, finished: int, total: int, stored: int, signum: int) -> None:
+        super().__init__(f"{finished} of {total} plans finished, {stored} stored in the cache")
         self.finished = finished
         self.total = total
-        self.cached = cached
+        self.stored = stored  # reports written to the cache (conclusive ones only)
         self.signum = signum
 
 
@@ -231,6 +231,7 @@ def verify_many(
     todo = [p for p in plans if p not in reports]
     cached = len(reports)
     lock = threading.Lock()
+    stored = [0]
 
     def keep(p: Path, report: PlanReport) -> None:
         report = replace(report, path=str(p))
@@ -238,7 +239,9 @@ def verify_many(
             reports[p] = report
             done = len(reports) - cached
         if cache is not None and p in keys and not is_bad_input(report) and _conclusive(report):
-            cache.put(keys[p], str(p), encode_report(report))
+            if cache.put(keys[p], str(p), encode_report(report)):
+                with lock:
+                    stored[0] += 1
         if progress and not in_process:
             progress(done, len(todo), f"verified {p}")
 
@@ -266,7 +269,7 @@ def verify_many(
         raise BatchInterrupted(
             len(reports) - cached,
             len(todo),
-            cache is not None and cache.writable,
+            stored[0],
             getattr(exc, "signum", signal.SIGINT),
         ) from exc
     ordered = tuple(reports[p] for p in sorted(reports, key=lambda q: q.as_posix()))

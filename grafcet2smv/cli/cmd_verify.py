@@ -5,11 +5,14 @@ from __future__ import annotations
 import sys
 from contextlib import AbstractContextManager, nullcontext
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import typer
 
 from .common import warn, write_output
+
+if TYPE_CHECKING:
+    from ..batch.run import BatchOptions, BatchResult
 
 FORMAT_NAMES = ("text", "json", "sarif", "junit")
 
@@ -151,7 +154,10 @@ def verify(
         skipped = {p: skipped[p] for p in select_shard(list(skipped), *shard_k_n)}
     for p, reason in skipped.items():  # never silently: a line each, an error with --strict
         line = f"{p}: skipped, not a plan: {reason}"
-        typer.echo(f"error: {line}", err=True) if strict else warn(line)
+        if strict:
+            typer.echo(f"error: {line}", err=True)
+        else:
+            warn(line)
     if not paths and not (strict and skipped):
         warn("no plan to verify" + (" (none changed)" if changed_since is not None else ""))
     batch = BatchOptions(
@@ -210,10 +216,11 @@ def _check_options(
     return parse_shard(shard) if shard is not None else None
 
 
-def _run(paths: list[Path], batch: Any, single: bool) -> Any:
+def _run(paths: list[Path], batch: BatchOptions, single: bool) -> BatchResult:
     """Return the batch's result; on Ctrl-C or SIGTERM, stop the workers at once, keep what
     finished in the cache, and exit 128 + the signal number."""
     import signal
+    import threading
 
     from ..batch.run import BatchInterrupted, verify_many
 
@@ -221,8 +228,6 @@ def _run(paths: list[Path], batch: Any, single: bool) -> Any:
         exc = KeyboardInterrupt()
         exc.signum = signum  # type: ignore[attr-defined]
         raise exc
-
-    import threading
 
     stops = (
         [s for s in (signal.SIGTERM, signal.SIGHUP) if signal.getsignal(s) is signal.SIG_DFL]
@@ -235,10 +240,9 @@ def _run(paths: list[Path], batch: Any, single: bool) -> Any:
         with bar:
             return verify_many(paths, batch, in_process=single, progress=update)
     except BatchInterrupted as exc:
-        kept = " (kept in the cache)" if exc.cached and exc.finished else ""
         typer.echo(
             f"error: interrupted by {signal.Signals(exc.signum).name}: {exc.finished} of"
-            f" {exc.total} plans finished{kept}; no report written",
+            f" {exc.total} plans finished, {exc.stored} kept in the cache; no report written",
             err=True,
         )
         raise typer.Exit(128 + exc.signum) from None

@@ -129,7 +129,7 @@ def test_interrupt_stops_at_once_kills_every_worker_and_keeps_what_finished(batc
     stopped = time.monotonic() - t0
     assert stopped < 5, stopped  # not waiting for the hanging workers
     assert proc.returncode == 128 + sig
-    assert f"interrupted by {sig.name}: 2 of 4 plans finished (kept in the cache)" in err
+    assert f"interrupted by {sig.name}: 2 of 4 plans finished, 2 kept in the cache" in err
     assert "Traceback" not in err
     assert not (cwd / "report.json").exists()  # no partial report that could read as a verdict
     assert _wait(lambda: not _descendants(marker), 5), _descendants(marker)
