@@ -345,7 +345,7 @@ def test_jobs_must_be_a_whole_number_of_at_least_one(tmp_path, value):
 @pytest.mark.parametrize(
     "content,says",
     [
-        (bytes(range(256)) * 8, "not UTF-8 text (byte 128)"),
+        (bytes(range(256)) * 8, "not UTF-8 text (byte 0x80)"),
         (b"\x89PNG\r\n\x1a\n\x00\xff\xfe\x80", "not UTF-8 text"),
         (b"[" * 100_000, "nested too deeply"),
         (b"plain words", "malformed JSON"),
