@@ -18,7 +18,8 @@ from pathlib import Path
 from .. import __version__
 from ..check.runner import RunResult
 from ..check.verdict import Result, Status
-from ..errors import EXIT_BAD_INPUT
+from ..errors import EXIT_BAD_INPUT, InputError
+from ..plan.load import read_plan_bytes
 from ..verify.codec import decode_report, encode_report
 from ..verify.model import Outcome, PlanReport, Rule, VerifyOptions, exit_code
 from .cache import ResultCache, cache_key, tree_digest
@@ -169,8 +170,9 @@ def verify_many(
         opts_key = {k: v for k, v in vars(vopts).items() if k not in ("library", "jobs")}
         for p in plans:
             try:
-                keys[p] = cache_key(p.read_bytes(), lib_digest, vopts.backend, version, opts_key)
-            except OSError:
+                raw = read_plan_bytes(p)  # bounded, regular files only (no /dev/zero, no FIFO)
+                keys[p] = cache_key(raw, lib_digest, vopts.backend, version, opts_key)
+            except (OSError, InputError):
                 pass  # unreadable: the worker reports it
     reports: dict[Path, PlanReport] = {}
     todo: list[Path] = []

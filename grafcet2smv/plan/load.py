@@ -12,12 +12,14 @@ from typing import Any
 
 from pydantic import ValidationError
 
-from ..errors import PlanError, PlanSyntaxError
+from ..errors import InputError, PlanError, PlanSyntaxError
 from .jsonpos import find_problem, format_path, line_col, locate
-from .model import Plan
+from .model import Plan, describe
 
-MAX_PLAN_BYTES = 8 * 1024 * 1024
-"""Plans above this size are refused before parsing (override with GRAFCET2SMV_MAX_PLAN_BYTES)."""
+MAX_PLAN_BYTES = 64 * 1024 * 1024
+"""Plans above this size are refused before parsing (override with GRAFCET2SMV_MAX_PLAN_BYTES).
+
+The limit guards memory (a plan's model takes some 20 times its text), not plan size."""
 
 Locator = Callable[[Sequence[str | int]], "tuple[int, int] | None"]
 
@@ -54,13 +56,21 @@ class LoadedPlan:
         return ("missions", i, "commands", j)
 
 
-def _max_bytes() -> int:
+MAX_PLAN_BYTES_ENV = "GRAFCET2SMV_MAX_PLAN_BYTES"
+
+
+def max_plan_bytes() -> int:
+    """Return the plan size limit: $GRAFCET2SMV_MAX_PLAN_BYTES, a whole number > 0, or the default."""
     import os
 
-    try:
-        return int(os.environ.get("GRAFCET2SMV_MAX_PLAN_BYTES", MAX_PLAN_BYTES))
-    except ValueError:
+    raw = os.environ.get(MAX_PLAN_BYTES_ENV)
+    if raw is None:
         return MAX_PLAN_BYTES
+    if not raw.isascii() or not raw.isdigit() or int(raw) <= 0:
+        raise InputError(
+            f"{MAX_PLAN_BYTES_ENV} must be a whole number of bytes > 0, not {raw!r}"
+        )
+    return int(raw)
 
 
 def _reject_constant(name: str) -> float:
@@ -135,12 +145,16 @@ def _message(
     ctx = err.get("ctx") or {}
     if kind == "non_finite":
         return f"must be a finite number, not {ctx['value']}", (*clean, ctx["key"])
+    if kind == "param":
+        return str(ctx["message"]), (*clean, ctx["key"])
     if kind == "extra_forbidden":
         return f"unknown field {clean[-1]!r}", clean
     if kind == "missing":
         return f"missing field {clean[-1]!r}", clean
     if len(clean) < len([k for k in err["loc"] if isinstance(k, str | int)]):
         return "must be a number, a string or a boolean", clean  # a union member of a param
+    if kind == "float_type":
+        return f"must be a number, not {describe(err.get('input'))}", clean
     if kind == "too_short" and clean:
         n = ctx.get("min_length", 1)
         noun = _NOUNS.get(str(clean[-1]), "item")
@@ -304,29 +318,86 @@ def detect_form(text: str, name: str = "") -> str:
     return "json" if text.lstrip().startswith("{") else "text"
 
 
+def _size(n: int) -> str:
+    return f"{n / 1e6:.1f} MB" if n >= 100_000 else f"{n} bytes"
+
+
+def _too_big(size: int | None, limit: int, source: str) -> PlanError:
+    what = _size(size) if size is not None else f"more than {_size(limit)}"
+    return PlanError(
+        f"plan is {what}, above the {_size(limit)} limit"
+        f" (set {MAX_PLAN_BYTES_ENV} to raise it)",
+        source=source,
+    )
+
+
+def read_plan_bytes(path: str | Path) -> bytes:
+    """Return the bytes of a plan file, reading at most the size limit plus one byte.
+
+    Only regular files are read: a FIFO would block until a writer comes, a device
+    such as /dev/zero never ends. The file is opened without blocking and checked on
+    the open descriptor, so a file swapped between a check and the open cannot hang
+    us either; the read itself is bounded, whatever the file claims its size is.
+    """
+    import os
+    import stat
+
+    source = str(path)
+    limit = max_plan_bytes()
+    try:
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_BINARY", 0))
+    except FileNotFoundError:
+        raise PlanError("no such file", source=source) from None
+    except IsADirectoryError:
+        raise PlanError("is a folder, not a plan file", source=source) from None
+    except OSError as exc:
+        raise PlanError(f"cannot read: {exc.strerror}", source=source) from None
+    try:
+        st = os.fstat(fd)
+        if stat.S_ISDIR(st.st_mode):
+            raise PlanError("is a folder, not a plan file", source=source)
+        if not stat.S_ISREG(st.st_mode):
+            raise PlanError(
+                f"is a {_file_kind(st.st_mode)}, not a regular file; plans are read from files",
+                source=source,
+            )
+        if st.st_size > limit:
+            raise _too_big(st.st_size, limit, source)
+        chunks, got = [], 0
+        while got <= limit:  # the file may have grown since fstat: never trust st_size alone
+            chunk = os.read(fd, min(1 << 20, limit + 1 - got))
+            if not chunk:
+                break
+            chunks.append(chunk)
+            got += len(chunk)
+    except OSError as exc:
+        raise PlanError(f"cannot read: {exc.strerror}", source=source) from None
+    finally:
+        os.close(fd)
+    if got > limit:
+        raise _too_big(None, limit, source)
+    return b"".join(chunks)
+
+
+def _file_kind(mode: int) -> str:
+    import stat
+
+    for test, name in (
+        (stat.S_ISFIFO, "FIFO (named pipe)"),
+        (stat.S_ISCHR, "character device"),
+        (stat.S_ISBLK, "block device"),
+        (stat.S_ISSOCK, "socket"),
+    ):
+        if test(mode):
+            return name
+    return "special file"
+
+
 def load_plan(path: str | Path, form: str | None = None) -> LoadedPlan:
     """Return the plan read from ``path`` (JSON or timepoint text)."""
     p = Path(path)
     source = str(path)
-    try:
-        size = p.stat().st_size
-    except FileNotFoundError:
-        raise PlanError("no such file", source=source) from None
-    except OSError as exc:
-        raise PlanError(f"cannot read: {exc.strerror}", source=source) from None
-    if p.is_dir():
-        raise PlanError("is a folder, not a plan file", source=source)
-    limit = _max_bytes()
-    if size > limit:
-        raise PlanError(
-            f"plan is {size / 1e6:.1f} MB, above the {limit / 1e6:.1f} MB limit"
-            " (set GRAFCET2SMV_MAX_PLAN_BYTES to raise it)",
-            source=source,
-        )
-    try:
-        raw = p.read_bytes()
-    except OSError as exc:
-        raise PlanError(f"cannot read: {exc.strerror}", source=source) from None
+    raw = read_plan_bytes(p)
     try:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError as exc:

@@ -28,6 +28,49 @@ PLAN_FORMAT: Literal["grafcet2smv/plan@1"] = "grafcet2smv/plan@1"
 NonEmptyStr = Annotated[str, Field(min_length=1)]
 ParamValue = StrictBool | StrictInt | StrictFloat | StrictStr
 
+# The parameters whose type the format fixes, whatever the command (spec/plan-format.md):
+# a position or a speed is a JSON number, an object a non-empty string. Which
+# parameters a command needs is the property library's vocabulary, not the format.
+NUMBER_PARAMS = ("pos_x", "pos_y", "pos_z", "vel", "duration")
+POSITIVE_PARAMS = ("vel",)  # a speed of 0 would never arrive; a negative one means nothing
+NON_NEGATIVE_PARAMS = ("duration",)
+STRING_PARAMS = ("object",)
+POSITION_PARAMS = ("pos_x", "pos_y")  # both or neither: half a position locates nothing
+
+
+def describe(value: object) -> str:
+    """Return a JSON value as a message names it: ``the string '5'``, ``true``, ``7``."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if value is None:
+        return "null"
+    if isinstance(value, str):
+        return f"the string {value!r}"
+    if isinstance(value, list | tuple):
+        return "a list"
+    if isinstance(value, dict):
+        return "an object"
+    return str(value)
+
+
+def param_problem(key: str, value: object) -> str | None:
+    """Return what is wrong with the value of a parameter whose type the format fixes, if any."""
+    if key in NUMBER_PARAMS:
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            return f"must be a number, not {describe(value)}"
+        if not math.isfinite(value):
+            return f"must be a finite number, not {value}"
+        if key in POSITIVE_PARAMS and value <= 0:
+            return f"must be a number > 0, not {value}"
+        if key in NON_NEGATIVE_PARAMS and value < 0:
+            return f"must be a number >= 0, not {value}"
+    if key in STRING_PARAMS:
+        if not isinstance(value, str):
+            return f"must be a non-empty string, not {describe(value)}"
+        if not value:
+            return "must not be empty"
+    return None
+
 
 class _Frozen(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid")
@@ -50,7 +93,7 @@ class Command(_Frozen):
 
     @field_validator("params")
     @classmethod
-    def _finite(cls, params: dict[str, ParamValue]) -> dict[str, ParamValue]:
+    def _typed(cls, params: dict[str, ParamValue]) -> dict[str, ParamValue]:
         for key, value in params.items():
             if isinstance(value, float) and not math.isfinite(value):
                 raise PydanticCustomError(
@@ -58,6 +101,17 @@ class Command(_Frozen):
                     "parameter {key} must be a finite number, not {value}",
                     {"key": key, "value": str(value)},
                 )
+            problem = param_problem(key, value)
+            if problem is not None:
+                raise PydanticCustomError("param", "{message}", {"key": key, "message": problem})
+        given = [k for k in POSITION_PARAMS if k in params]
+        if len(given) == 1:
+            (other,) = set(POSITION_PARAMS) - set(given)
+            raise PydanticCustomError(
+                "param",
+                "{message}",
+                {"key": given[0], "message": f"has no {other} beside it: a position needs both"},
+            )
         return params
 
     def number(self, key: str) -> float | None:
@@ -87,7 +141,8 @@ class Mission(_Frozen):
     commands: tuple[Command, ...] = Field(min_length=1)
 
 
-FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
+# strict: a JSON number, never a string or a boolean coerced into one
+FiniteFloat = Annotated[float, Field(strict=True, allow_inf_nan=False)]
 
 
 class Area(_Frozen):
@@ -103,7 +158,7 @@ class Plan(_Frozen):
 
     format: Literal["grafcet2smv/plan@1"] = PLAN_FORMAT
     name: str | None = None
-    safety_distance: Annotated[float, Field(ge=0, allow_inf_nan=False)] = 0.0
+    safety_distance: Annotated[float, Field(ge=0, strict=True, allow_inf_nan=False)] = 0.0
     vehicles: tuple[Vehicle, ...] = Field(min_length=1)
     missions: tuple[Mission, ...] = Field(min_length=1)
     areas: tuple[Area, ...] = ()

@@ -309,7 +309,8 @@ def test_not_an_object_and_empty_file(tmp_path, capsys):
     assert _one_error(capsys, path) == f"error: {path}:1:1: malformed JSON: Expecting value"
 
 
-def test_a_ten_megabyte_plan_is_refused_before_parsing(tmp_path, capsys):
+def test_a_ten_megabyte_plan_is_refused_before_parsing(tmp_path, capsys, monkeypatch):
+    monkeypatch.setenv("GRAFCET2SMV_MAX_PLAN_BYTES", "8000000")
     data = copy.deepcopy(HANDOVER)
     cmds = [
         {
@@ -326,9 +327,13 @@ def test_a_ten_megabyte_plan_is_refused_before_parsing(tmp_path, capsys):
     assert size > 10_000_000
     line = _one_error(capsys, path)
     assert line == (
-        f"error: {path}: plan is {size / 1e6:.1f} MB, above the 8.4 MB limit"
+        f"error: {path}: plan is {size / 1e6:.1f} MB, above the 8.0 MB limit"
         " (set GRAFCET2SMV_MAX_PLAN_BYTES to raise it)"
     )
+    # the default limit (64 MiB) guards memory, not plan size: the same plan is read
+    monkeypatch.delenv("GRAFCET2SMV_MAX_PLAN_BYTES")
+    line = _one_error(capsys, path)
+    assert "above the" not in line and "missions[1].commands[0].conditions[0]" in line
 
 
 def test_a_ten_megabyte_plan_with_an_error_at_the_end(tmp_path, capsys, monkeypatch):

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import pytest
@@ -110,7 +111,7 @@ def test_size_limit_can_be_raised(tmp_path, monkeypatch):
         (EXAMPLES / "package_handover.json").read_text(encoding="utf-8"), encoding="utf-8"
     )
     monkeypatch.setenv("GRAFCET2SMV_MAX_PLAN_BYTES", "100")
-    with pytest.raises(PlanError, match="above the 0.0 MB limit"):
+    with pytest.raises(PlanError, match="above the 100 bytes limit"):
         load_plan(path)
     monkeypatch.setenv("GRAFCET2SMV_MAX_PLAN_BYTES", "1000000")
     assert load_plan(path).plan.name == "package-handover"
@@ -120,10 +121,10 @@ def test_unreadable_file_is_an_input_error(tmp_path, monkeypatch):
     path = tmp_path / "p.json"
     path.write_text("{}", encoding="utf-8")
 
-    def refuse(self):
+    def refuse(*args, **kwargs):
         raise PermissionError(13, "Permission denied")
 
-    monkeypatch.setattr(Path, "read_bytes", refuse)
+    monkeypatch.setattr(os, "open", refuse)
     with pytest.raises(PlanError) as info:
         load_plan(path)
     assert str(info.value) == f"{path}: cannot read: Permission denied"
