@@ -83,6 +83,7 @@ _RANK = {
     Status.TIMEOUT: 2,
     Status.UNKNOWN: 3,
     Status.UNSUPPORTED: 4,
+    Status.SKIPPED: 5,
 }
 
 

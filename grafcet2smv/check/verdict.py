@@ -18,6 +18,7 @@ class Status(str, Enum):
     MEMOUT = "MEMOUT"
     TOOL_ERROR = "TOOL_ERROR"
     UNSUPPORTED = "UNSUPPORTED"
+    SKIPPED = "SKIPPED"  # the property could not be instantiated (why: the message); never HOLDS
 
     @property
     def conclusive(self) -> bool:

@@ -123,6 +123,9 @@ def check(
             "--cross-check", help="Also run these backends (comma-separated) and compare."
         ),
     ] = None,
+    strict: Annotated[
+        bool, typer.Option("--strict", help="Every warning about the plan is an error (exit 2).")
+    ] = False,
     nusmv: Annotated[
         Path | None,
         typer.Option("--nusmv", help="The NuSMV binary (else $GRAFCET2SMV_NUSMV, PATH)."),
@@ -171,7 +174,7 @@ def check(
         raise InputError(
             "give at least one --ctl formula (the property library runs with `verify`)"
         )
-    loaded = load_input(model)
+    loaded = load_input(model, strict=strict)
     target = (
         Target.of_plan(loaded.plan_grafcet)
         if loaded.plan_grafcet is not None

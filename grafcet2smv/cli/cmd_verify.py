@@ -106,6 +106,11 @@ def verify(
         metavar="K/N",
         help="Verify only shard K of N (deterministic split, for CI matrices).",
     ),
+    strict: bool = typer.Option(
+        False,
+        "--strict",
+        help="Every warning is an error (exit 2), and so is a property that cannot be checked.",
+    ),
     nusmv: Path = typer.Option(
         None, "--nusmv", help="The NuSMV binary (else $GRAFCET2SMV_NUSMV, PATH)."
     ),
@@ -121,12 +126,14 @@ def verify(
     """Verify plans against the property library (exit 0 hold, 1 violated, 2 input, 3 unknown)."""
     from ..check.base import ASSUMPTIONS
     from ..errors import InputError
+    from ..plan.load import max_plan_bytes
     from ..report import FORMATS
     from ..verify import VerifyOptions, exit_code
     from ..verify.model import ENGINES
     from .common import use_binaries
 
     use_binaries(nusmv, nuxmv, its)
+    max_plan_bytes()  # a bad $GRAFCET2SMV_MAX_PLAN_BYTES is one error, not one per plan
 
     if fmt not in FORMATS:
         raise InputError(f"--format must be one of {', '.join(FORMAT_NAMES)}, not {fmt!r}")
@@ -143,6 +150,7 @@ def verify(
         assume=assume,
         timeout=timeout,
         jobs=jobs if jobs and len(plans) == 1 else 1,
+        strict=strict,
     )
     from ..batch.changed import select_changed
     from ..batch.discover import discover

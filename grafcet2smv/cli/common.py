@@ -8,7 +8,7 @@ from pathlib import Path
 
 import typer
 
-from ..errors import InputError
+from ..errors import InputError, PlanError
 from ..grafcet.model import Grafcet
 from ..plan.load import LoadedPlan, load_plan
 from ..transform.plan_to_grafcet import PlanGrafcet, plan_to_grafcet
@@ -29,14 +29,28 @@ def warn(message: str) -> None:
     typer.echo(f"warning: {message}", err=True)
 
 
-def load_input(path: Path, form: str | None = None, quiet: bool = False) -> Loaded:
-    """Return the plan (JSON or listing) or bare GRAFCET model (.grafcet.json) at ``path``."""
+def load_input(
+    path: Path, form: str | None = None, quiet: bool = False, strict: bool = False
+) -> Loaded:
+    """Return the plan (JSON or listing) or bare GRAFCET model (.grafcet.json) at ``path``.
+
+    ``strict``: a warning about the plan is an error (exit 2), for CI."""
     name = path.name
     if name.endswith(".grafcet.json"):
         from ..grafcet.io import load_grafcet
 
         return Loaded(load_grafcet(path), source=str(path))
     lp = load_plan(path, form)
+    if strict and lp.warnings:
+        w, n = lp.warnings[0], len(lp.warnings) - 1
+        more = f" (and {n} more warning{'s' if n > 1 else ''})" if n else ""
+        raise PlanError(
+            f"{w.message} (--strict: warnings are errors){more}",
+            source=lp.source,
+            path=w.path,
+            line=w.line,
+            column=w.column,
+        )
     if not quiet:
         for w in lp.warnings:
             where = f"{lp.source}:{w.line}:{w.column}" if w.line else lp.source

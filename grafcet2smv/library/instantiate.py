@@ -27,7 +27,7 @@ from ..errors import FormulaError, InputError
 from ..resources import asset_dir
 from ..transform.plan_to_grafcet import PlanGrafcet
 from .load import Library, LoadedPattern
-from .select import Binding, bindings
+from .select import Binding, bindings, unplaced
 
 
 def quote(ident: object) -> str:
@@ -93,6 +93,7 @@ class Instance:
     text: str | None = None  # the rendered CTL formula (ctl patterns)
     parsed: s.Formula | None = None  # as written (atoms unresolved)
     formula: s.Formula | None = None  # resolved against the plan's GRAFCET
+    skipped: str | None = None  # why the pattern could not be instantiated here (then no formula)
 
     @property
     def kind(self) -> str:
@@ -175,6 +176,14 @@ def instantiate_pattern(
                 line=lp.line_of(["formula"]),
             ) from None
         out.append(Instance(iid, lp, title, b, text, parsed, resolved))
+    for c in unplaced(p.select, pg.plan, library.vocabulary):
+        v = pg.plan.missions[pg.plan.mission_of[c.id]].vehicle
+        why = (
+            f"{c.id} ({c.command}, a command of unknown kind) has no known place:"
+            " it has no pos_x/pos_y and no motion command of its vehicle comes before it"
+        )
+        b = Binding((c.id,), (c.id,), (v,), {})
+        out.append(Instance(instance_id(p.id, b.key), lp, f"{p.id} for {c.id}", b, skipped=why))
     return out
 
 

@@ -22,10 +22,11 @@ from .load import (
     VOCABULARY_FILE,
     Library,
     LoadedPattern,
-    Vocabulary,
+    categories_used,
     load_pattern,
     load_vocabulary,
     pattern_files,
+    unknown_category,
 )
 
 AWKWARD = "x; y"  # an id that only survives when quoted
@@ -71,24 +72,10 @@ def lint_pattern(lp: LoadedPattern, library: Library) -> list[LintIssue]:
     """Return the problems of one loaded pattern."""
     p, src = lp.pattern, str(lp.path)
     issues: list[LintIssue] = []
-    cats = set(library.vocabulary.categories)
-    used: list[tuple[list[str | int], str]] = [
-        (["select", "category"], c) for c in p.select.category
-    ]
-    for side, f in (("first", p.select.first), ("second", p.select.second)):
-        if f is not None:
-            used += [(["select", side, "category"], c) for c in f.category]
-    if p.check is not None:
-        used += [(["check", "category"], c) for c in (p.check.category,) if c]
-        used += [(["check", "categories"], c) for c in p.check.categories]
-    for where, c in used:
-        if c not in cats:
+    for where, c in categories_used(p):
+        if c not in library.vocabulary.categories:
             issues.append(
-                LintIssue(
-                    src,
-                    lp.line_of(where),
-                    f"unknown category {c!r}; the vocabulary has {', '.join(sorted(cats))}",
-                )
+                LintIssue(src, lp.line_of(where), unknown_category(c, library.vocabulary))
             )
     env = environment(library.folder)
     ctx = {**_synthetic(p.select.scope), "plan_name": "lint"}
@@ -177,7 +164,13 @@ def lint_library(folder: Path | None = None) -> tuple[int, list[LintIssue]]:
             continue
         seen[lp.pattern.id] = str(f)
         loaded.append(lp)
-    library = Library(folder, Vocabulary(vocab.categories), tuple(loaded))
+    if not files:
+        issues.append(
+            LintIssue(
+                str(folder), None, "no property pattern files (*.yaml besides vocabulary.yaml)"
+            )
+        )
+    library = Library(folder, vocab, tuple(loaded))
     for lp in loaded:
         issues.extend(lint_pattern(lp, library))
     return len(files), issues

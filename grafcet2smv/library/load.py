@@ -11,7 +11,7 @@ from pydantic import BaseModel, ValidationError
 
 from ..errors import InputError
 from ..resources import asset_dir
-from .model import Pattern, VocabularyFile
+from .model import Parameters, Pattern, VehicleType, VocabularyFile
 from .yamlpos import Locator, format_path, load_yaml
 
 VOCABULARY_FILE = "vocabulary.yaml"
@@ -19,9 +19,12 @@ VOCABULARY_FILE = "vocabulary.yaml"
 
 @dataclass(frozen=True)
 class Vocabulary:
-    """Command names by category, and the category of each command name."""
+    """Command names by category, the category of each name, and the parameter rules."""
 
     categories: dict[str, tuple[str, ...]]
+    unknown: str = "hold"  # the category an unknown command is checked as
+    parameters: dict[str, Parameters] | None = None  # None: no parameter rules (not from a file)
+    vehicle_types: dict[str, VehicleType] = field(default_factory=dict)
     index: dict[str, str] = field(default_factory=dict, compare=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -32,6 +35,10 @@ class Vocabulary:
     def category_of(self, command: str) -> str | None:
         """Return the category of a command name, or None if it is not in the vocabulary."""
         return self.index.get(command)
+
+    def checked_as(self, command: str) -> str:
+        """Return the category a command is selected by: its own, or ``unknown``'s."""
+        return self.index.get(command, self.unknown)
 
 
 @dataclass(frozen=True)
@@ -81,6 +88,8 @@ def _validated(model: type[BaseModel], data: Any, locator: Locator, source: str)
         msg = err["msg"].removeprefix("Value error, ")
         if err["type"] == "extra_forbidden":
             msg = "unknown key"
+        elif err["type"] == "missing" and path:
+            msg = f"missing key {path[-1]!r}"
         raise InputError(
             f"{format_path(real)}: {msg}",
             source=source,
@@ -90,22 +99,48 @@ def _validated(model: type[BaseModel], data: Any, locator: Locator, source: str)
 
 
 def load_vocabulary(path: Path) -> Vocabulary:
-    """Return the vocabulary file of a library."""
+    """Return the vocabulary file of a library, its cross-references checked."""
     text = _read(path)
     data, locator = load_yaml(text, str(path))
     vf: VocabularyFile = _validated(VocabularyFile, data, locator, str(path))
+
+    def fail(where: list[str | int], message: str) -> InputError:
+        pos = locator(where)
+        return InputError(
+            f"{format_path(where)}: {message}",
+            source=str(path),
+            line=pos[0] if pos else None,
+            column=pos[1] if pos else None,
+        )
+
     seen: dict[str, str] = {}
     for cat, names in vf.categories.items():
         for n in names:
             if n in seen:
-                pos = locator(["categories", cat])
-                raise InputError(
+                raise fail(
+                    ["categories", cat],
                     f"command {n!r} is in two categories ({seen[n]!r} and {cat!r})",
-                    source=str(path),
-                    line=pos[0] if pos else None,
                 )
             seen[n] = cat
-    return Vocabulary(dict(vf.categories))
+    cats = sorted(vf.categories)
+
+    def known_category(where: list[str | int], cat: str) -> None:
+        if cat not in vf.categories:
+            raise fail(where, f"unknown category {cat!r}; the vocabulary has {', '.join(cats)}")
+
+    known_category(["unknown"], vf.unknown)
+    for cat, params in vf.parameters.items():
+        known_category(["parameters", cat], cat)
+        both = set(params.required) & set(params.optional)
+        if both:
+            raise fail(["parameters", cat], f"{sorted(both)[0]!r} is both required and optional")
+    for vt, rules in vf.vehicle_types.items():
+        for cat in rules.required_parameters:
+            known_category(["vehicle_types", vt, "required_parameters", cat], cat)
+        for n in rules.unfit_commands:
+            if n not in seen:
+                raise fail(["vehicle_types", vt, "unfit_commands"], f"unknown command {n!r}")
+    return Vocabulary(dict(vf.categories), vf.unknown, dict(vf.parameters), dict(vf.vehicle_types))
 
 
 def load_pattern(path: Path) -> LoadedPattern:
@@ -129,7 +164,14 @@ def load_library(folder: Path | None = None) -> Library:
     if not vocab_path.is_file():
         vocab_path = asset_dir("properties") / VOCABULARY_FILE
     vocabulary = load_vocabulary(vocab_path)
-    patterns = [load_pattern(p) for p in pattern_files(folder)]
+    files = pattern_files(folder)
+    if not files:
+        # a library that checks nothing must not report "all properties hold"
+        raise InputError(
+            "no property pattern files (*.yaml besides vocabulary.yaml) in this library folder",
+            source=str(folder),
+        )
+    patterns = [load_pattern(p) for p in files]
     seen: dict[str, Path] = {}
     for lp in patterns:
         if lp.pattern.id in seen:
@@ -139,7 +181,35 @@ def load_library(folder: Path | None = None) -> Library:
                 line=lp.line_of(["id"]),
             )
         seen[lp.pattern.id] = lp.path
+        # a pattern naming a category the vocabulary lacks would select nothing or give false
+        # violations: refuse the library, as `properties lint` does
+        for where, cat in categories_used(lp.pattern):
+            if cat not in vocabulary.categories:
+                raise InputError(
+                    unknown_category(cat, vocabulary), source=str(lp.path), line=lp.line_of(where)
+                )
     return Library(folder, vocabulary, tuple(patterns))
+
+
+def categories_used(p: Pattern) -> list[tuple[list[str | int], str]]:
+    """Return every category a pattern names, with where it names it."""
+    used: list[tuple[list[str | int], str]] = [
+        (["select", "category"], c) for c in p.select.category
+    ]
+    for side, f in (("first", p.select.first), ("second", p.select.second)):
+        if f is not None:
+            used += [(["select", side, "category"], c) for c in f.category]
+    if p.check is not None:
+        used += [(["check", "category"], c) for c in (p.check.category,) if c]
+        used += [(["check", "categories"], c) for c in p.check.categories]
+    return used
+
+
+def unknown_category(cat: str, vocabulary: Vocabulary) -> str:
+    """Return the message for a category the vocabulary does not have."""
+    return (
+        f"unknown category {cat!r}; the vocabulary has {', '.join(sorted(vocabulary.categories))}"
+    )
 
 
 def _read(path: Path) -> str:

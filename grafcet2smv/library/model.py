@@ -122,7 +122,25 @@ class Pattern(_Frozen):
         return self
 
 
+class Parameters(_Frozen):
+    """The parameters of a category's commands: those it needs, and the others it knows."""
+
+    required: tuple[str, ...] = ()  # missing: a format error (exit 2)
+    optional: tuple[str, ...] = ()  # any key neither required nor optional: a warning
+
+
+class VehicleType(_Frozen):
+    """What the vocabulary says of one vehicle type (``UAV``, ``UGV``, ...)."""
+
+    required_parameters: dict[str, tuple[str, ...]] = {}  # category -> further required params
+    unexpected_parameters: tuple[str, ...] = ()  # on any command of this type: a warning
+    unfit_commands: tuple[str, ...] = ()  # commands that do not fit this type: a warning
+
+
 class VocabularyFile(_Frozen):
-    """The command vocabulary: category -> command names."""
+    """The command vocabulary: category -> command names, parameters, vehicle types."""
 
     categories: dict[str, tuple[str, ...]]
+    unknown: str = "hold"  # the category an unknown command is located and checked as
+    parameters: dict[str, Parameters]  # by category; a category not listed takes none
+    vehicle_types: dict[str, VehicleType] = {}

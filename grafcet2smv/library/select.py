@@ -9,7 +9,9 @@ motion command is its target; the place of any other command is the target of
 the last motion command before it in its mission — the vehicle grabs, drops,
 loiters or lands where it went (the paper's handover pairs: the UGV dropping at
 the handover position while the UAV flies there). A command before any motion
-has no known place. Altitude is ignored: a UAV at (8, 3, 2) is at the same place
+has no known place. A command of unknown kind is located like a hold command; one
+with no known place is reported by ``unplaced`` (its check is skipped, never
+silently left out). Altitude is ignored: a UAV at (8, 3, 2) is at the same place
 as a UGV at (8, 3), since it hovers over it (spec/plan-format.md).
 """
 
@@ -37,7 +39,9 @@ class Binding:
 def _matches(cmd: Command, f: CommandFilter, vocab: Vocabulary) -> bool:
     if f.command and cmd.command not in f.command:
         return False
-    return not f.category or vocab.category_of(cmd.command) in f.category
+    # an unknown command is selected as the vocabulary's ``unknown`` category (hold): it
+    # never makes a check vanish (spec/plan-format.md)
+    return not f.category or vocab.checked_as(cmd.command) in f.category
 
 
 def places(plan: Plan) -> dict[str, tuple[float, float]]:
@@ -160,6 +164,26 @@ def bindings(sel: Selector, plan: Plan, vocab: Vocabulary) -> list[Binding]:
         ctx = {"a": a.id, "b": b.id, "va": va, "vb": vb}
         out.append(Binding((a.id, b.id), (a.id, b.id), tuple(dict.fromkeys((va, vb))), ctx))
     return out
+
+
+def unplaced(sel: Selector, plan: Plan, vocab: Vocabulary) -> list[Command]:
+    """Return the unknown commands a same-place selector takes but cannot locate.
+
+    An unknown command without pos_x/pos_y before any motion of its vehicle has no
+    known place: the place check cannot be instantiated for it, and is reported as
+    skipped rather than left out.
+    """
+    if sel.scope != "pair" or "same-place" not in sel.relation:
+        return []
+    assert sel.first is not None and sel.second is not None
+    where = places(plan)
+    return [
+        c
+        for c in plan.commands.values()
+        if vocab.category_of(c.command) is None
+        and c.id not in where
+        and (_matches(c, sel.first, vocab) or _matches(c, sel.second, vocab))
+    ]
 
 
 def _candidates(

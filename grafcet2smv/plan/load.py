@@ -67,9 +67,7 @@ def max_plan_bytes() -> int:
     if raw is None:
         return MAX_PLAN_BYTES
     if not raw.isascii() or not raw.isdigit() or int(raw) <= 0:
-        raise InputError(
-            f"{MAX_PLAN_BYTES_ENV} must be a whole number of bytes > 0, not {raw!r}"
-        )
+        raise InputError(f"{MAX_PLAN_BYTES_ENV} must be a whole number of bytes > 0, not {raw!r}")
     return int(raw)
 
 
@@ -325,8 +323,7 @@ def _size(n: int) -> str:
 def _too_big(size: int | None, limit: int, source: str) -> PlanError:
     what = _size(size) if size is not None else f"more than {_size(limit)}"
     return PlanError(
-        f"plan is {what}, above the {_size(limit)} limit"
-        f" (set {MAX_PLAN_BYTES_ENV} to raise it)",
+        f"plan is {what}, above the {_size(limit)} limit (set {MAX_PLAN_BYTES_ENV} to raise it)",
         source=source,
     )
 

@@ -12,10 +12,13 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
+from ..errors import ToolError
 from ..plan.model import Command
 from .vehicles import Vehicle
 
 REACH = 0.6  # metres (x/y) within which a vehicle can grab an object
+DEFAULT_SPEED = 1.0  # m/s, for a motion command without ``vel`` (the format makes it optional)
+DEFAULT_DURATION = 1.0  # s, for a wait/loiter without ``duration``
 MOTION = ("driveTo", "flyTo", "moveTo", "goTo")
 Log = Callable[[str, str, str, str], None]  # kind, vehicle, message, command
 
@@ -37,12 +40,32 @@ class Cargo:
             self.positions[obj] = (v.x, v.y, max(z, h))
 
 
+def _number(cmd: Command, key: str, default: float, positive: bool = False) -> float:
+    """Return a numeric parameter, ``default`` only when it is absent.
+
+    The plan layer has refused a mistyped or out-of-range value already; one that
+    reaches the simulator anyway is a bug, never quietly replaced by the default.
+    """
+    if key not in cmd.params:
+        return default
+    value = cmd.number(key)
+    if value is None or not math.isfinite(value) or (value <= 0 if positive else value < 0):
+        raise ToolError(
+            f"command {cmd.id!r}: parameter {key}={cmd.params[key]!r} reached the simulator"
+            " unvalidated"
+        )
+    return value
+
+
 def start_command(cmd: Command, veh: Vehicle) -> None:
     """Start ``cmd`` on ``veh``."""
     if cmd.command in MOTION and cmd.target is not None:
-        veh.go_to(cmd.target, cmd.number("vel") or 1.0, cmd.number("pos_z"))
+        veh.go_to(
+            cmd.target, _number(cmd, "vel", DEFAULT_SPEED, positive=True), cmd.number("pos_z")
+        )
     elif cmd.command == "takeOff":
-        veh.goal_z = cmd.number("pos_z") or veh.setup.cruise_altitude
+        z = cmd.number("pos_z")
+        veh.goal_z = z if z is not None else veh.setup.cruise_altitude
     elif cmd.command == "land":
         veh.goal_z = 0.0
     elif cmd.command == "stop":
@@ -65,7 +88,7 @@ def command_done(
     if name == "drop":
         return elapsed >= grab_time and _drop(cmd, veh, cargo, log)
     if name in ("wait", "loiter"):
-        return elapsed >= (cmd.number("duration") or 1.0)
+        return elapsed >= _number(cmd, "duration", DEFAULT_DURATION)
     if name != "start":
         log("warning", veh.id, f"unknown command {name}: treated as done", cmd.id)
     return True

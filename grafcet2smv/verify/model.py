@@ -22,6 +22,7 @@ class VerifyOptions:
     assume: str | None = None  # override the patterns' assumptions
     timeout: float | None = None  # per model-checking call, seconds
     jobs: int = 1
+    strict: bool = False  # every warning, and every skipped property, is an error
 
 
 @dataclass(frozen=True)

@@ -19,9 +19,11 @@ from typing import Any
 
 from ..check.base import Query, Target, get_checker
 from ..check.verdict import Result, Status
-from ..errors import InputError
+from ..errors import InputError, PlanError
+from ..library.conform import conformance
 from ..library.instantiate import Instance, instantiate
 from ..library.load import Library, LoadedPattern, load_library
+from ..plan.jsonpos import format_path
 from ..plan.load import LoadedPlan, load_plan
 from ..static.decide import Decider
 from ..static.happens_before import HappensBefore, build, describe_cycle
@@ -71,22 +73,46 @@ def _rule(lp: LoadedPattern, folder: Path) -> Rule:
     )
 
 
-def _unknown_commands(lp: LoadedPlan, library: Library) -> list[str]:
-    out = []
-    for cid, cmd in lp.plan.commands.items():
-        if library.vocabulary.category_of(cmd.command) is None:
-            path = lp.command_path(cid)
-            line = lp.line_of((*path, "command")) or lp.line_of(path)
-            where = f"{lp.source}:{line}" if line else lp.source
-            known = sorted(n for names in library.vocabulary.categories.values() for n in names)
-            close = difflib.get_close_matches(cmd.command, known, n=1)
-            hint = f" (did you mean {close[0]!r}?)" if close else ""
-            out.append(
-                f"{where}: missions[{path[1]}].commands[{path[3]}]:"
-                f" unknown command {cmd.command!r}{hint};"
-                " it is allowed, but no pattern knows its category"
-            )
-    return out
+def _located(lp: LoadedPlan, path: tuple[str | int, ...], message: str) -> PlanError:
+    """Return a finding about the plan as an error at its file:line:col and JSON path."""
+    pos = lp.locator(path)
+    return PlanError(
+        message,
+        source=lp.source,
+        path=format_path(path) or None,
+        line=pos[0] if pos else None,
+        column=pos[1] if pos else None,
+    )
+
+
+def _first_of(errors: list[PlanError], noun: str, suffix: str = "") -> PlanError:
+    """Return the first error, counting the others in its message."""
+    first, n = errors[0], len(errors) - 1
+    more = f" (and {n} more {noun}{'s' if n > 1 else ''})" if n else ""
+    return PlanError(
+        first.message + suffix + more,
+        source=first.source,
+        path=first.path,
+        line=first.line,
+        column=first.column,
+    )
+
+
+def plan_findings(lp: LoadedPlan, library: Library) -> list[PlanError]:
+    """Return the plan's warnings (as located errors), or raise its first vocabulary error.
+
+    A missing required parameter is a format error; the rest (an idle vehicle, an
+    unknown command or parameter, an unfit command) are warnings.
+    """
+    issues = conformance(lp.plan, library.vocabulary)
+    errors = [_located(lp, i.path, i.message) for i in issues if i.error]
+    if errors:
+        raise _first_of(errors, "error")
+    warnings = [
+        PlanError(w.message, source=lp.source, path=w.path, line=w.line, column=w.column)
+        for w in lp.warnings
+    ]
+    return warnings + [_located(lp, i.path, i.message) for i in issues if not i.error]
 
 
 def _deadlock(
@@ -273,11 +299,26 @@ def verify_plan(
             )
         lp, pg = plan.plan, plan.plan_grafcet
     lib = library or load_library(Path(opts.library) if opts.library else None)
-    warnings = [
-        (f"{lp.source}:{w.line}: " if w.line else f"{lp.source}: ") + f"{w.path}: {w.message}"
-        for w in lp.warnings
-    ] + _unknown_commands(lp, lib)
+    noted = plan_findings(lp, lib)
+    if opts.strict and noted:
+        raise _first_of(noted, "warning", " (--strict: warnings are errors)")
+    warnings = [str(w) for w in noted]
+    if not opts.properties and not any(p.pattern.default for p in lib.patterns):
+        raise InputError(
+            "the library has no default pattern, so verify would check nothing;"
+            " name the patterns with --property",
+            source=str(lib.folder),
+        )
     instances = _select(lib, opts.properties, lambda chosen: instantiate(lib, pg, chosen))
+    skipped = [
+        _located(lp, lp.command_path(i.binding.commands[0]), f"{i.id} skipped: {i.skipped}")
+        for i in instances
+        if i.skipped is not None
+    ]
+    if opts.strict and skipped:
+        raise _first_of(
+            skipped, "skipped property", " (--strict: a property not checked is an error)"
+        )
     hb = build(pg.plan)
     decider = Decider(pg, hb)
     index = Index.of(pg, lib.vocabulary)
@@ -290,6 +331,12 @@ def verify_plan(
     pending: dict[str, list[tuple[Instance, Result | None]]] = {}
     for inst in instances:
         p = inst.pattern.pattern
+        if inst.skipped is not None:
+            results[inst.id] = Result(
+                inst.id, "", Status.SKIPPED, "none", "none", message=inst.skipped
+            )
+            engines[inst.id] = "none"
+            continue
         if p.kind == "structural":
             assert p.check is not None
             t1 = time.perf_counter()
@@ -366,7 +413,11 @@ def verify_plan(
         res = results[inst.id]
         expl = _explain(pg, res) if res.trace is not None and res.status != Status.HOLDS else ()
         formula = (
-            inst.text if inst.text is not None else (p.check.name if p.check else p.analysis or "")
+            inst.text
+            if inst.text is not None
+            else ""
+            if inst.skipped
+            else (p.check.name if p.check else p.analysis or "")
         )
         outcomes.append(
             Outcome(

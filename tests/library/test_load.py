@@ -92,6 +92,9 @@ def test_duplicate_ids_and_vocabulary(tmp_path: Path) -> None:
     with pytest.raises(InputError, match="already used"):
         load_library(tmp_path)
     v = write(tmp_path, "vocabulary.yaml", "categories:\n  begin: [start]\n  end: [start]\n")
+    with pytest.raises(InputError, match="missing key 'parameters'"):
+        load_vocabulary(v)
+    v.write_text(v.read_text() + "parameters: {}\n")
     with pytest.raises(InputError, match="two categories"):
         load_vocabulary(v)
 

@@ -73,7 +73,12 @@ def test_same_place_unguarded_has_a_trace_in_plan_words() -> None:
 def test_listing_plan_and_odd_ids() -> None:
     assert verify_plan(DATA / "handover.txt").exit_code == 0
     rep = verify_plan(DATA / "odd_ids.json")
-    assert rep.exit_code == 0
+    # 'hover' is a command of unknown kind before any motion of its UAV: it has no known
+    # place, so its place check is skipped (listed, never counted as holding)
+    assert rep.exit_code == 3
+    assert [(o.id, o.status.value) for o in rep.outcomes if o.status.value != "HOLDS"] == [
+        ("no-shared-place[hover]", "SKIPPED")
+    ]
     assert any("unknown command 'survey'" in w and ":12:" in w for w in rep.warnings)
     assert "no-shared-place[go (fast),there]" in {o.id for o in rep.outcomes}
 
