@@ -91,7 +91,7 @@ def _validated(model: type[BaseModel], data: Any, locator: Locator, source: str)
         elif err["type"] == "missing" and path:
             msg = f"missing key {path[-1]!r}"
         raise InputError(
-            f"{format_path(real)}: {msg}",
+            f"{format_path(real)}: {msg}" if real else msg,
             source=source,
             line=pos[0] if pos else None,
             column=pos[1] if pos else None,
