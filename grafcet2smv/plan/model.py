@@ -21,6 +21,7 @@ from pydantic import (
     StrictStr,
     field_validator,
 )
+from pydantic.json_schema import JsonDict, JsonValue
 from pydantic_core import PydanticCustomError
 
 PLAN_FORMAT: Literal["grafcet2smv/plan@1"] = "grafcet2smv/plan@1"
@@ -36,6 +37,21 @@ POSITIVE_PARAMS = ("vel",)  # a speed of 0 would never arrive; a negative one me
 NON_NEGATIVE_PARAMS = ("duration",)
 STRING_PARAMS = ("object",)
 POSITION_PARAMS = ("pos_x", "pos_y")  # both or neither: half a position locates nothing
+
+
+def _param_schema() -> JsonDict:
+    """Return the JSON Schema of the typed parameters (for ``grafcet2smv schema``)."""
+    props: dict[str, JsonValue] = {}
+    for k in NUMBER_PARAMS:
+        props[k] = {"type": "number"}
+    for k in POSITIVE_PARAMS:
+        props[k] = {"type": "number", "exclusiveMinimum": 0}
+    for k in NON_NEGATIVE_PARAMS:
+        props[k] = {"type": "number", "minimum": 0}
+    for k in STRING_PARAMS:
+        props[k] = {"type": "string", "minLength": 1}
+    a, b = POSITION_PARAMS
+    return {"properties": props, "dependentRequired": {a: [b], b: [a]}}
 
 
 def describe(value: object) -> str:
@@ -88,7 +104,9 @@ class Command(_Frozen):
 
     id: NonEmptyStr
     command: NonEmptyStr
-    params: dict[NonEmptyStr, ParamValue] = Field(default_factory=dict)
+    params: dict[NonEmptyStr, ParamValue] = Field(
+        default_factory=dict, json_schema_extra=_param_schema()
+    )
     conditions: tuple[NonEmptyStr, ...] = ()
 
     @field_validator("params")

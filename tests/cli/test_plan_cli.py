@@ -481,9 +481,22 @@ def test_schema_validates_the_examples_and_rejects_broken_plans(capsys):
         {**HANDOVER, "safety_distance": -1},
         {**HANDOVER, "vehicles": [{"id": "ugv"}]},
     ]
-    data = copy.deepcopy(HANDOVER)
-    data["missions"][0]["commands"][1]["params"]["vel"] = [1]
-    broken.append(data)
+    for key, value in [
+        ("vel", [1]),
+        ("vel", 0),
+        ("vel", "fast"),
+        ("pos_x", "2"),
+        ("pos_x", True),
+        ("pos_y", None),
+        ("object", 7),
+    ]:
+        data = copy.deepcopy(HANDOVER)
+        params = data["missions"][0]["commands"][1]["params"]
+        params[key] = value
+        if value is None:
+            del params[key]
+        broken.append(data)
+    broken.append({**HANDOVER, "safety_distance": "0.5"})
     for plan in broken:
         assert not validator.is_valid(plan), plan
 
