@@ -37,6 +37,7 @@ POSITIVE_PARAMS = ("vel",)  # a speed of 0 would never arrive; a negative one me
 NON_NEGATIVE_PARAMS = ("duration",)
 STRING_PARAMS = ("object",)
 POSITION_PARAMS = ("pos_x", "pos_y")  # both or neither: half a position locates nothing
+_TYPED = frozenset((*NUMBER_PARAMS, *STRING_PARAMS))
 
 
 def _param_schema() -> JsonDict:
@@ -113,6 +114,21 @@ class Command(_Frozen):
     @classmethod
     def _typed(cls, params: dict[str, ParamValue]) -> dict[str, ParamValue]:
         for key, value in params.items():
+            # the common cases inline (this runs for every command of a plan)
+            t = type(value)
+            if t is float or t is int:
+                if (
+                    value - value == 0  # finite: inf - inf and nan - nan are nan
+                    and (value > 0 or key not in POSITIVE_PARAMS)
+                    and (value >= 0 or key not in NON_NEGATIVE_PARAMS)
+                    and key not in STRING_PARAMS
+                ):
+                    continue
+            elif t is str:
+                if key not in NUMBER_PARAMS and (value or key not in STRING_PARAMS):
+                    continue
+            elif key not in _TYPED:
+                continue  # a boolean
             if isinstance(value, float) and not math.isfinite(value):
                 raise PydanticCustomError(
                     "non_finite",
@@ -122,13 +138,13 @@ class Command(_Frozen):
             problem = param_problem(key, value)
             if problem is not None:
                 raise PydanticCustomError("param", "{message}", {"key": key, "message": problem})
-        given = [k for k in POSITION_PARAMS if k in params]
-        if len(given) == 1:
-            (other,) = set(POSITION_PARAMS) - set(given)
+        a, b = POSITION_PARAMS
+        if (a in params) != (b in params):
+            given, other = (a, b) if a in params else (b, a)
             raise PydanticCustomError(
                 "param",
                 "{message}",
-                {"key": given[0], "message": f"has no {other} beside it: a position needs both"},
+                {"key": given, "message": f"has no {other} beside it: a position needs both"},
             )
         return params
 

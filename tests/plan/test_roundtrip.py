@@ -10,7 +10,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from grafcet2smv.plan.load import load_plan, parse_plan_json, parse_plan_listing
-from grafcet2smv.plan.model import Plan
+from grafcet2smv.plan.model import Plan, param_problem
 from grafcet2smv.plan.text import to_listing
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
@@ -94,6 +94,10 @@ def plans(draw) -> Plan:
             cid = cids[k]
             k += 1
             params = draw(st.dictionaries(words, values, max_size=3))
+            # the format types some parameters (pos_x "5" is an error): keep the valid ones
+            params = {k: v for k, v in params.items() if param_problem(k, v) is None}
+            if ("pos_x" in params) != ("pos_y" in params):
+                params = {k: v for k, v in params.items() if k not in ("pos_x", "pos_y")}
             conds = draw(
                 st.lists(
                     st.sampled_from([c for c in cids if c != cid] or ["-"]), max_size=2, unique=True
