@@ -15,7 +15,9 @@ from pathlib import Path
 
 from ..ctl.parser import parse_ctl
 from ..errors import InputError
+from ..plan.jsonpos import format_path
 from ..resources import asset_dir
+from .conform import conformance
 from .examples import load_example
 from .instantiate import environment, instantiate_pattern, render
 from .load import (
@@ -106,6 +108,18 @@ def lint_pattern(lp: LoadedPattern, library: Library) -> list[LintIssue]:
     for i in range(len(p.examples)):
         try:
             ex = load_example(lp, i)
+            # an example that verify would refuse (a missing required parameter) tests nothing
+            for bad in conformance(ex.plan.plan, library.vocabulary):
+                if bad.error:
+                    pos = ex.plan.locator(bad.path)
+                    issues.append(
+                        LintIssue(
+                            src,
+                            pos[0] if pos else lp.line_of(["examples", i]),
+                            f"example {p.examples[i].name!r}: {format_path(bad.path)}:"
+                            f" {bad.message}",
+                        )
+                    )
             inst = instantiate_pattern(lp, library, ex.grafcet, env)
             if not inst:
                 issues.append(

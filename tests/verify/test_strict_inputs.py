@@ -324,3 +324,23 @@ def test_a_vocabulary_with_bad_parameter_rules_is_refused(tmp_path, capsys, edit
     vocab.write_text(edit(vocab.read_text(encoding="utf-8")), encoding="utf-8")
     line = _one_plain_error(capsys, str(_write(tmp_path, SAME_PLACE)), "--library", str(lib))
     assert line.startswith(f"error: {vocab}:") and message in line
+
+
+def test_lint_refuses_an_example_plan_that_verify_would_refuse(tmp_path, capsys):
+    lib = tmp_path / "lib"
+    shutil.copytree(ROOT / "properties", lib)
+    pattern = lib / "no-shared-place.yaml"
+    text = pattern.read_text(encoding="utf-8")
+    flown = "params: {pos_x: 8.0, pos_y: 3.2, pos_z: 2.0, vel: 1.0}"
+    assert flown in text
+    pattern.write_text(
+        text.replace(flown, "params: {pos_x: 8.0, pos_y: 3.2, vel: 1.0}", 1), encoding="utf-8"
+    )
+    assert main(["properties", "lint", str(lib)]) == 2
+    out = capsys.readouterr().out.splitlines()
+    assert len(out) == 1
+    assert re.fullmatch(
+        rf"{re.escape(str(pattern))}:\d+: example 'guarded by a condition': missions\[1\]\.commands\[1\]"
+        r"\.params: missing parameter 'pos_z': a motion command of a UAV needs pos_x, pos_y, pos_z",
+        out[0],
+    )
