@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 from functools import cached_property
-from typing import Annotated, Literal
+from typing import Annotated, Literal, cast
 
 from pydantic import (
     BaseModel,
@@ -117,10 +117,11 @@ class Command(_Frozen):
             # the common cases inline (this runs for every command of a plan)
             t = type(value)
             if t is float or t is int:
+                v = cast(float, value)
                 if (
-                    value - value == 0  # finite: inf - inf and nan - nan are nan
-                    and (value > 0 or key not in POSITIVE_PARAMS)
-                    and (value >= 0 or key not in NON_NEGATIVE_PARAMS)
+                    v - v == 0  # finite: inf - inf and nan - nan are nan
+                    and (v > 0 or key not in POSITIVE_PARAMS)
+                    and (v >= 0 or key not in NON_NEGATIVE_PARAMS)
                     and key not in STRING_PARAMS
                 ):
                     continue
