@@ -20,7 +20,8 @@ from pathlib import Path
 from .. import __version__
 from ..check.runner import RunResult
 from ..check.verdict import Result, Status
-from ..errors import EXIT_BAD_INPUT
+from ..errors import EXIT_BAD_INPUT, InputError
+from ..plan.load import read_plan_bytes
 from ..verify.codec import decode_report, encode_report
 from ..verify.model import Outcome, PlanReport, Rule, VerifyOptions, exit_code
 from .cache import ResultCache, cache_key, tree_digest
@@ -180,8 +181,8 @@ def _cache_keys(plans: Sequence[Path], vopts: VerifyOptions, cache: ResultCache)
     keys = {}
     for p in plans:
         try:
-            data = p.read_bytes()
-        except OSError:
+            data = read_plan_bytes(p)  # bounded, regular files only (no /dev/zero, no FIFO)
+        except (OSError, InputError):
             continue  # unreadable: the worker reports it
         keys[p] = cache_key(data, lib_digest, vopts.backend, version, {**opts_key, "path": str(p)})
     return keys

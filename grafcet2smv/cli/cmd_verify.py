@@ -109,6 +109,11 @@ def verify(
         metavar="K/N",
         help="Verify only shard K of N (deterministic split, for CI matrices).",
     ),
+    strict: bool = typer.Option(
+        False,
+        "--strict",
+        help="Every warning is an error (exit 2), and so is a property that cannot be checked.",
+    ),
     nusmv: Path = typer.Option(
         None, "--nusmv", help="The NuSMV binary (else $GRAFCET2SMV_NUSMV, PATH)."
     ),
@@ -120,13 +125,14 @@ def verify(
         "--its",
         help="ITS-Tools: its-reach/its-ctl or their folder (else $GRAFCET2SMV_ITS, PATH).",
     ),
-    strict: bool = typer.Option(False, "--strict", help="Every warning is an error (exit 2)."),
 ) -> None:
     """Verify plans against the property library (exit 0 hold, 1 violated, 2 input, 3 unknown)."""
+    from ..plan.load import max_plan_bytes
     from ..verify import VerifyOptions, exit_code
     from .common import use_binaries
 
     use_binaries(nusmv, nuxmv, its)
+    max_plan_bytes()  # a bad $GRAFCET2SMV_MAX_PLAN_BYTES is one error, not one per plan
     shard_k_n = _check_options(fmt, engine, assume, backend, timeout, shard)
     opts = VerifyOptions(
         library=str(library) if library else None,
@@ -137,6 +143,7 @@ def verify(
         assume=assume,
         timeout=timeout,
         jobs=jobs if jobs and len(plans) == 1 else 1,
+        strict=strict,
     )
     from ..batch.changed import select_changed
     from ..batch.discover import find_plans

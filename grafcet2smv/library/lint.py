@@ -15,17 +15,20 @@ from pathlib import Path
 
 from ..ctl.parser import parse_ctl
 from ..errors import InputError
+from ..plan.jsonpos import format_path
 from ..resources import asset_dir
+from .conform import conformance
 from .examples import load_example
 from .instantiate import environment, instantiate_pattern, render
 from .load import (
     VOCABULARY_FILE,
     Library,
     LoadedPattern,
-    Vocabulary,
+    categories_used,
     load_pattern,
     load_vocabulary,
     pattern_files,
+    unknown_category,
 )
 
 AWKWARD = "x; y"  # an id that only survives when quoted
@@ -71,24 +74,10 @@ def lint_pattern(lp: LoadedPattern, library: Library) -> list[LintIssue]:
     """Return the problems of one loaded pattern."""
     p, src = lp.pattern, str(lp.path)
     issues: list[LintIssue] = []
-    cats = set(library.vocabulary.categories)
-    used: list[tuple[list[str | int], str]] = [
-        (["select", "category"], c) for c in p.select.category
-    ]
-    for side, f in (("first", p.select.first), ("second", p.select.second)):
-        if f is not None:
-            used += [(["select", side, "category"], c) for c in f.category]
-    if p.check is not None:
-        used += [(["check", "category"], c) for c in (p.check.category,) if c]
-        used += [(["check", "categories"], c) for c in p.check.categories]
-    for where, c in used:
-        if c not in cats:
+    for where, c in categories_used(p):
+        if c not in library.vocabulary.categories:
             issues.append(
-                LintIssue(
-                    src,
-                    lp.line_of(where),
-                    f"unknown category {c!r}; the vocabulary has {', '.join(sorted(cats))}",
-                )
+                LintIssue(src, lp.line_of(where), unknown_category(c, library.vocabulary))
             )
     env = environment(library.folder)
     ctx = {**_synthetic(p.select.scope), "plan_name": "lint"}
@@ -119,6 +108,18 @@ def lint_pattern(lp: LoadedPattern, library: Library) -> list[LintIssue]:
     for i in range(len(p.examples)):
         try:
             ex = load_example(lp, i)
+            # an example that verify would refuse (a missing required parameter) tests nothing
+            for bad in conformance(ex.plan.plan, library.vocabulary):
+                if bad.error:
+                    pos = ex.plan.locator(bad.path)
+                    issues.append(
+                        LintIssue(
+                            src,
+                            pos[0] if pos else lp.line_of(["examples", i]),
+                            f"example {p.examples[i].name!r}: {format_path(bad.path)}:"
+                            f" {bad.message}",
+                        )
+                    )
             inst = instantiate_pattern(lp, library, ex.grafcet, env)
             if not inst:
                 issues.append(
@@ -177,7 +178,13 @@ def lint_library(folder: Path | None = None) -> tuple[int, list[LintIssue]]:
             continue
         seen[lp.pattern.id] = str(f)
         loaded.append(lp)
-    library = Library(folder, Vocabulary(vocab.categories), tuple(loaded))
+    if not files:
+        issues.append(
+            LintIssue(
+                str(folder), None, "no property pattern files (*.yaml besides vocabulary.yaml)"
+            )
+        )
+    library = Library(folder, vocab, tuple(loaded))
     for lp in loaded:
         issues.extend(lint_pattern(lp, library))
     return len(files), issues
