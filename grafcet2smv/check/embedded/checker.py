@@ -23,7 +23,7 @@ from .encoding import Encoding, EncodingError, encode
 from .event import STRATEGIES
 from .fixpoint import Evaluator
 from .model import SymbolicModel, build_model
-from .relational import NotRelational, RelationalModel, build_relational
+from .relational import NotRelational, RelationalModel, build_relational, pick
 from .witness import Path, Witnesses
 
 NAME = "embedded"
@@ -84,8 +84,9 @@ class EmbeddedChecker:
             ce = collapsible(target.grafcet) if self.strategy == "collapsed" else None
             enc = encode(target.grafcet, collapsed=ce)
             model = _model(enc, justice, clock, self.strategy)
-            reach = model.reachable() if self.reachability else enc.bdd.true
-            universe = reach if self.restrict else enc.bdd.true
+            restrict = self.restrict or isinstance(model, RelationalModel)
+            reach = model.reachable() if self.reachability or restrict else enc.bdd.true
+            universe = reach if restrict else enc.bdd.true
             ev = Evaluator(model, universe)
         except EncodingError as exc:
             return [
@@ -127,8 +128,11 @@ class EmbeddedChecker:
         self, ev: Evaluator, q: Query, assumption: str, states: int | None, t0: float
     ) -> Result:
         enc = ev.model.enc
-        sat = ev.sat(q.formula)
+        fast = self._reachability(ev, q, assumption, states, t0)
+        if fast is not None:
+            return fast
         init = _assignment(enc)
+        sat = ev.sat(q.formula)
         holds = bool(ev.bdd.let(init, sat) == ev.bdd.true)
         status = Status.HOLDS if holds else Status.VIOLATED
         trace, note = None, ""
@@ -149,6 +153,46 @@ class EmbeddedChecker:
             trace=trace,
             message=note,
             extra={"micro_step_iterations": ev.model.evolution.iterations},
+        )
+
+    def _reachability(
+        self, ev: Evaluator, q: Query, assumption: str, states: int | None, t0: float
+    ) -> Result | None:
+        """Return the verdict of EF p / AG p (p without time) from the reachable states, or None.
+
+        With the relational model every set lies inside the forward-reachable states, so
+        EF p holds iff some reachable fair state satisfies p, AG p iff none violates it; the
+        trace is a shortest path of events through the breadth-first rings.
+        """
+        model = ev.model
+        f = q.formula
+        if not isinstance(model, RelationalModel) or not isinstance(f, s.EF | s.AG):
+            return None
+        if not s.is_propositional(f.arg):
+            return None
+        p = ev.sat(f.arg)
+        target = (p if isinstance(f, s.EF) else ev.universe & ~p) & ev.fair
+        found = target != ev.bdd.false
+        status = Status.HOLDS if found == isinstance(f, s.EF) else Status.VIOLATED
+        trace = None
+        if self.traces and found:
+            path = model.path_to(target)
+            assert path is not None, "a reachable target without a path"
+            enc = model.enc
+            start = pick(enc, enc.initial)
+            kind = "witness" if isinstance(f, s.EF) else "counterexample"
+            tstates = [enc.decode(start)] + [enc.decode(st, ins) for ins, st in path]
+            trace = Trace(kind, tuple(tstates), None)
+        return Result(
+            property=q.id,
+            formula=q.text or s.to_text(q.formula),
+            status=status,
+            backend=NAME,
+            assumption=assumption,
+            time_s=time.monotonic() - t0,
+            states=states,
+            trace=trace,
+            extra={"micro_step_iterations": 1},
         )
 
     def _trace(

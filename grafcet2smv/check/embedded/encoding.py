@@ -65,6 +65,7 @@ class Encoding:
     # positional encoding of chains (grafcet.collapse): step -> (its chain's bits MSB first, code)
     positions: dict[str, tuple[tuple[str, ...], int]] = field(default_factory=dict)
     collapsed: Collapsed | None = None
+    _active: dict[str, Node] = field(default_factory=dict, repr=False)
 
     def var(self, bit: str) -> Node:
         return self.bdd.var(bit)
@@ -79,8 +80,12 @@ class Encoding:
         pos = self.positions.get(step)
         if pos is None:
             return self.var(self.steps[step])
-        bits, k = pos
-        return self.bdd.cube(self.code(bits, k)) if bits else self.bdd.true
+        hit = self._active.get(step)
+        if hit is None:
+            bits, k = pos
+            hit = self.bdd.cube(self.code(bits, k)) if bits else self.bdd.true
+            self._active[step] = hit
+        return hit
 
     @cached_property
     def situation_bits(self) -> tuple[str, ...]:
@@ -216,7 +221,7 @@ class Encoding:
         active = frozenset(s for s, b in self.steps.items() if assignment.get(b, False)) | {
             s
             for s, (bits, k) in self.positions.items()
-            if all(assignment.get(b, False) == v for b, v in self.code(bits, k).items())
+            if sum(1 << (len(bits) - 1 - j) for j, b in enumerate(bits) if assignment.get(b)) == k
         }
         values: list[tuple[str, bool | int]] = []
         for v in g.internals:

@@ -54,6 +54,7 @@ class RelationalModel:
     evolution: Evolution
     reach: Node | None = None
     reach_steps: int = 0
+    layers: list[Node] = field(default_factory=list)  # breadth-first rings of the reachable states
     _pre_schedule: list[tuple[Node, set[str]]] | None = field(default=None, repr=False)
     _img_schedule: list[tuple[Node, set[str]]] | None = field(default=None, repr=False)
     _resting: Node | None = field(default=None, repr=False)
@@ -112,6 +113,7 @@ class RelationalModel:
         """Return the reachable states (least fixpoint of the image from the initial state)."""
         if self.reach is None:
             R = frontier = self.enc.initial
+            self.layers = [R]
             n = 0
             while frontier != self.bdd.false:
                 self.clock.tick()
@@ -119,6 +121,8 @@ class RelationalModel:
                 frontier = new & ~R
                 R |= new
                 n += 1
+                if frontier != self.bdd.false:
+                    self.layers.append(frontier)
             self.reach, self.reach_steps = R, n
         return self.reach
 
@@ -134,13 +138,32 @@ class RelationalModel:
         if self._resting is None:
             bdd, enc = self.bdd, self.enc
             back = {p: b for b, p in enc.primed.items()}
-            u = bdd.true
+            # within the reachable states: there each internal variable is a function of
+            # the positions, and the conjunction stays small (over all states it explodes)
+            u = self.reachable()
             for part in self.parts:
                 u &= bdd.let(back, part)
             for j in self.justice:
                 u &= j
             self._resting = u
         return self._resting
+
+    def path_to(self, target: Node) -> list[tuple[dict[str, bool], dict[str, bool]]] | None:
+        """Return a shortest path of events from the initial state into ``target``, or None.
+
+        The first ring that meets ``target`` gives the end state; each earlier state is a
+        predecessor of the next one in the ring before (forward rings, then a walk back).
+        """
+        self.reachable()
+        hit = next((j for j, L in enumerate(self.layers) if L & target != self.bdd.false), None)
+        if hit is None:
+            return None
+        states = [pick(self.enc, self.layers[hit] & target)]
+        for j in range(hit, 0, -1):
+            before = self.layers[j - 1] & self.pre(self.bdd.cube(states[-1]))
+            states.append(pick(self.enc, before))
+        states.reverse()
+        return [(self.inputs_for(a, b), b) for a, b in zip(states, states[1:], strict=False)]
 
     def count(self, S: Node) -> int:
         """Return the number of states in S."""
@@ -169,20 +192,45 @@ class RelationalModel:
                 nxt[b], u = False, low
             else:
                 nxt[b], u = True, bdd.let({p: True}, u)
-        both = {**st, **{enc.primed[b]: v for b, v in nxt.items()}}
+        return self.inputs_for(st, nxt), nxt
+
+    def inputs_for(self, st: dict[str, bool], nxt: dict[str, bool]) -> dict[str, bool]:
+        """Return the inputs of the event from ``st`` to ``nxt``: finished where a transition
+        fired, and where a command finished but still waits (harmless; shows fairness)."""
+        enc, ce = self.enc, self.ce
         inputs = {b: False for b in enc.input_bits}
-        for t, f in self.fired_now.items():
-            r = self.ce.rules[t]
-            if r.input is None:
-                continue
-            if bdd.let(both, f) == bdd.true:
-                inputs[enc.inputs[r.input]] = True
-            elif bdd.let(nxt, enc.active(r.step)) == bdd.true and not all(
-                nxt[enc.bools[v]] for v in r.waits
-            ):
-                # finished but still waiting: harmless, and it shows the path is fair
-                inputs[enc.inputs[r.input]] = True
-        return inputs, nxt
+        for ch in ce.chains:
+            bits, _ = enc.positions[ch.steps[0]]
+            p = _position(bits, st)
+            q = _position(bits, nxt)
+            for k, t in enumerate(ch.transitions):
+                r = ce.rules[t]
+                if r.input is None:
+                    continue
+                if p <= k < q or (k == q and not all(nxt[enc.bools[v]] for v in r.waits)):
+                    inputs[enc.inputs[r.input]] = True
+        return inputs
+
+
+def _position(bits: tuple[str, ...], st: dict[str, bool]) -> int:
+    """Return the position a chain's bits (MSB first) hold in the state ``st``."""
+    k = 0
+    for b in bits:
+        k = 2 * k + int(st[b])
+    return k
+
+
+def pick(enc: Encoding, u: Node) -> dict[str, bool]:
+    """Return one state of the non-empty set ``u`` (each bit false where that still works)."""
+    bdd = enc.bdd
+    out: dict[str, bool] = {}
+    for b in enc.state_bits:
+        low = bdd.let({b: False}, u)
+        if low != bdd.false:
+            out[b], u = False, low
+        else:
+            out[b], u = True, bdd.let({b: True}, u)
+    return out
 
 
 def _eq(enc: Encoding, bits: tuple[str, ...], k: int, primed: bool) -> Node:
