@@ -56,8 +56,17 @@ def plan_atom(func: str, arg: str, g: Grafcet, trace: TraceMap) -> Expr:
     raise FormulaError(f"unknown atom function {func!r}; known: {', '.join(PLAN_FUNCS)}, step, var")
 
 
-def resolve(f: s.Formula, g: Grafcet, trace: TraceMap | None = None) -> s.Formula:
-    """Return ``f`` with every Name/Call/Compare replaced by a Pred or Flag."""
+def resolve(
+    f: s.Formula,
+    g: Grafcet,
+    trace: TraceMap | None = None,
+    memo: dict[s.Formula, s.Formula] | None = None,
+) -> s.Formula:
+    """Return ``f`` with every Name/Call/Compare replaced by a Pred or Flag.
+
+    ``memo`` keeps the resolved atoms across the formulas of one GRAFCET (an atom
+    resolves the same way wherever it is; only successes are kept).
+    """
 
     def atom(x: s.Formula) -> s.Formula:
         if isinstance(x, s.Call):
@@ -109,7 +118,12 @@ def resolve(f: s.Formula, g: Grafcet, trace: TraceMap | None = None) -> s.Formul
 
     def go(x: s.Formula) -> s.Formula:
         if isinstance(x, s.LEAVES):
-            return atom(x)
+            if memo is None:
+                return atom(x)
+            done = memo.get(x)
+            if done is None:
+                done = memo[x] = atom(x)
+            return done
         if isinstance(x, s.UNARY):
             return type(x)(go(x.arg))
         if isinstance(x, s.BINARY):

@@ -8,6 +8,8 @@ either unresolved names as written (``Name``, ``Call``) or, after
 
 from __future__ import annotations
 
+import json
+import re
 from collections.abc import Iterator
 from dataclasses import dataclass
 
@@ -233,11 +235,10 @@ def to_text(f: Formula) -> str:
     return go(f, 0)
 
 
+_PLAIN = re.compile(r"[A-Za-z_][A-Za-z0-9_.\-]*")
+
+
 def _arg(a: str) -> str:
-    import re
-
-    if re.fullmatch(r"[A-Za-z_][A-Za-z0-9_.\-]*", a):
+    if _PLAIN.fullmatch(a):
         return a
-    import json
-
     return json.dumps(a, ensure_ascii=False)

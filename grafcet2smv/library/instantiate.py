@@ -28,6 +28,7 @@ from ..resources import asset_dir
 from ..transform.plan_to_grafcet import PlanGrafcet
 from .load import Library, LoadedPattern
 from .select import Binding, bindings
+from .shape import ATOM_FILTERS, FormulaShape, Shape
 
 
 def quote(ident: object) -> str:
@@ -37,6 +38,10 @@ def quote(ident: object) -> str:
 
 def _atom(func: str) -> object:
     return lambda ident: f"{func}({quote(ident)})"
+
+
+def _atom_filters() -> dict[str, object]:
+    return {name: _atom(func) for name, func in ATOM_FILTERS.items()}
 
 
 def _join(op: str) -> object:
@@ -71,11 +76,7 @@ def environment(folder: Path | None) -> SandboxedEnvironment:
     )
     env.filters.update(
         q=quote,
-        active=_atom("active"),
-        done=_atom("done"),
-        ended=_atom("ended"),
-        waiting=_atom("waiting"),
-        cond=_atom("var"),
+        **_atom_filters(),
         conj=_join("&"),
         disj=_join("|"),
     )
@@ -150,24 +151,45 @@ def render(
 
 
 def instantiate_pattern(
-    lp: LoadedPattern, library: Library, pg: PlanGrafcet, env: SandboxedEnvironment | None = None
+    lp: LoadedPattern,
+    library: Library,
+    pg: PlanGrafcet,
+    env: SandboxedEnvironment | None = None,
+    *,
+    fast: bool = True,
+    memo: dict[s.Formula, s.Formula] | None = None,
 ) -> list[Instance]:
-    """Return the instances of one pattern for a plan."""
+    """Return the instances of one pattern for a plan.
+
+    ``fast``: plain templates are filled without Jinja and their formula parsed
+    once (``library.shape``); the instances are the same either way (tested).
+    ``memo`` keeps resolved atoms across the patterns of one plan.
+    """
     env = env or environment(library.folder)
     p = lp.pattern
     out = []
     compiled: dict[str, Template] = {}
+    title_shape = Shape.of(env, p.title) if fast else None
+    formula_shape = Shape.of(env, p.formula) if fast and p.formula is not None else None
+    skeleton = FormulaShape.of(formula_shape, squash)
+    plan_name = pg.plan.name or ""
     for b in bindings(p.select, pg.plan, library.vocabulary):
-        ctx = {**b.context, "plan_name": pg.plan.name or ""}
-        title = render(env, lp, "title", p.title, ctx, compiled)
+        ctx = {**b.context, "plan_name": plan_name}
+        raw = title_shape.render(ctx) if title_shape is not None else None
+        title = squash(raw) if raw is not None else render(env, lp, "title", p.title, ctx, compiled)
         iid = instance_id(p.id, b.key)
         if p.formula is None:
             out.append(Instance(iid, lp, title, b))
             continue
-        text = render(env, lp, "formula", p.formula, ctx, compiled)
+        raw = formula_shape.render(ctx) if formula_shape is not None else None
+        text = (
+            squash(raw) if raw is not None else render(env, lp, "formula", p.formula, ctx, compiled)
+        )
         try:
-            parsed = parse_ctl(text)
-            resolved = resolve(parsed, pg.grafcet, pg.trace)
+            parsed = skeleton.parsed(ctx) if skeleton is not None and raw is not None else None
+            if parsed is None:
+                parsed = parse_ctl(text)
+            resolved = resolve(parsed, pg.grafcet, pg.trace, memo)
         except FormulaError as exc:
             raise InputError(
                 f"formula of {iid} ({text!r}): {exc.message}",
@@ -179,7 +201,11 @@ def instantiate_pattern(
 
 
 def instantiate(
-    library: Library, pg: PlanGrafcet, selected: Iterable[LoadedPattern] | None = None
+    library: Library,
+    pg: PlanGrafcet,
+    selected: Iterable[LoadedPattern] | None = None,
+    *,
+    fast: bool = True,
 ) -> list[Instance]:
     """Return the instances of the selected patterns (default: the default set) for a plan."""
     env = environment(library.folder)
@@ -188,4 +214,9 @@ def instantiate(
         if selected is not None
         else [lp for lp in library.patterns if lp.pattern.default]
     )
-    return [i for lp in chosen for i in instantiate_pattern(lp, library, pg, env)]
+    memo: dict[s.Formula, s.Formula] | None = {} if fast else None
+    return [
+        i
+        for lp in chosen
+        for i in instantiate_pattern(lp, library, pg, env, fast=fast, memo=memo)
+    ]

@@ -278,7 +278,22 @@ def verify_plan(
     progress: Progress | None = None,
     library: Library | None = None,
 ) -> PlanReport:
-    """Return the report of one plan: every selected property instantiated and decided."""
+    """Return the report of one plan: every selected property instantiated and decided.
+
+    The cycle collector stays paused throughout (see ``collector_paused``): the
+    plan, its GRAFCET and the instances live until the report is made, and full
+    collections rescanning them were a quarter of the CPU time of a large plan.
+    """
+    with collector_paused():
+        return _verify_plan(plan, options, progress, library)
+
+
+def _verify_plan(
+    plan: str | Path | tuple[LoadedPlan, PlanGrafcet] | Any,
+    options: VerifyOptions | None,
+    progress: Progress | None,
+    library: Library | None,
+) -> PlanReport:
     opts = options or VerifyOptions()
     if opts.engine not in ENGINES:
         raise InputError(f"unknown engine {opts.engine!r}; known: {', '.join(ENGINES)}")
@@ -298,11 +313,10 @@ def verify_plan(
         (f"{lp.source}:{w.line}: " if w.line else f"{lp.source}: ") + f"{w.path}: {w.message}"
         for w in lp.warnings
     ] + _unknown_commands(lp, lib)
-    with collector_paused():
-        instances = _select(lib, opts.properties, lambda chosen: instantiate(lib, pg, chosen))
-        hb = build(pg.plan)
-        decider = Decider(pg, hb)
-        index = Index.of(pg, lib.vocabulary)
+    instances = _select(lib, opts.properties, lambda chosen: instantiate(lib, pg, chosen))
+    hb = build(pg.plan)
+    decider = Decider(pg, hb)
+    index = Index.of(pg, lib.vocabulary)
     engine = "both" if opts.cross_check else opts.engine
     results: dict[str, Result] = {}
     crosses: dict[str, Result] = {}
