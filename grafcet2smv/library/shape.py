@@ -166,10 +166,7 @@ class FormulaShape:
                     continue
                 k = _hole_number(word, len(holes))
                 ok = (
-                    k is not None
-                    and isinstance(f, s.Call)
-                    and f.arg == word
-                    and f.func == funcs[k]
+                    k is not None and isinstance(f, s.Call) and f.arg == word and f.func == funcs[k]
                 )
                 if not ok or k is None:
                     return None

@@ -62,9 +62,7 @@ def generated(seed: int) -> Plan:
                 if other not in [x["id"] for x in m["commands"]]:
                     c["conditions"] = [other]
     vehicles = [{"id": m["vehicle"], "type": "UGV"} for m in missions]
-    return Plan.model_validate(
-        {"safety_distance": 0.5, "vehicles": vehicles, "missions": missions}
-    )
+    return Plan.model_validate({"safety_distance": 0.5, "vehicles": vehicles, "missions": missions})
 
 
 def pipeline(vehicles: int, commands: int, first: str = "v0_1") -> Plan:
@@ -102,7 +100,9 @@ def same_instances(lib, pg: PlanGrafcet) -> int:
     return len(fast)
 
 
-@pytest.mark.parametrize("path", EXAMPLES + [DATA / "odd_ids.json", DATA / "same_place.json"], ids=str)
+@pytest.mark.parametrize(
+    "path", EXAMPLES + [DATA / "odd_ids.json", DATA / "same_place.json"], ids=str
+)
 def test_examples_give_the_same_instances(path: Path) -> None:
     pg = plan_to_grafcet(load_plan(path).plan)
     assert same_instances(load_library(), pg) > 0
