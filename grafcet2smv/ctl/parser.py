@@ -119,6 +119,11 @@ def _balanced(op: type[s.And | s.Or], items: list[_Node]) -> _Node:
     return _Node(op(left.formula, right.formula), 1 + max(left.depth, right.depth))
 
 
+def balanced(op: type[s.And | s.Or], leaves: list[s.Formula]) -> s.Formula:
+    """Return the tree the parser builds for the chain ``leaves[0] op leaves[1] op ...`` of atoms."""
+    return _balanced(op, [_Node(f, 1) for f in leaves]).formula
+
+
 def _node(x: _Node | _Chain) -> _Node:
     if isinstance(x, _Node):
         return x

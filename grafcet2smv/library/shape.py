@@ -23,15 +23,16 @@ way (Jinja, lark), which also words every error as before.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass
 
 from jinja2 import nodes
 from jinja2.sandbox import SandboxedEnvironment
 
 from ..ctl import syntax as s
-from ..ctl.parser import parse_ctl
+from ..ctl.parser import balanced, parse_ctl
 from ..errors import FormulaError
+from ..limits import MAX_NESTING
 
 ATOM_FILTERS = {
     "active": "active",
@@ -41,6 +42,9 @@ ATOM_FILTERS = {
     "cond": "var",
 }
 """Template filter -> the atom function it writes, ``func(id)``."""
+
+JOINS: dict[str, type[s.And | s.Or]] = {"conj": s.And, "disj": s.Or}
+"""Template filter joining a list of formulas -> its operator."""
 
 _PLACEHOLDER = "__g2s_hole_"
 
@@ -52,17 +56,41 @@ class Hole:
     name: str
     filter: str | None = None  # None: the value itself
     separator: str | None = None  # the argument of ``join``
+    mapped: str | None = None  # ``xs | map('ended') | conj``: the atom filter mapped
 
 
 Part = str | Hole
 
 
+def _const_args(node: nodes.Filter) -> list[str] | None:
+    """Return the arguments of a filter when they are all constant strings (and positional)."""
+    if node.kwargs or node.dyn_args is not None or node.dyn_kwargs is not None:
+        return None
+    if not all(isinstance(a, nodes.Const) and type(a.value) is str for a in node.args):
+        return None
+    return [a.value for a in node.args if isinstance(a, nodes.Const)]
+
+
 def _hole(node: nodes.Node) -> Hole | None:
     if isinstance(node, nodes.Name) and node.ctx == "load":
         return Hole(node.name)
-    if not isinstance(node, nodes.Filter) or not isinstance(node.node, nodes.Name):
+    if not isinstance(node, nodes.Filter):
         return None
-    if node.kwargs or node.dyn_args is not None or node.dyn_kwargs is not None:
+    if _const_args(node) is None:
+        return None
+    inner = node.node
+    if node.name in JOINS and not node.args and isinstance(inner, nodes.Filter):
+        mapped = _const_args(inner)
+        if (
+            inner.name == "map"
+            and isinstance(inner.node, nodes.Name)
+            and mapped is not None
+            and len(mapped) == 1
+            and mapped[0] in ATOM_FILTERS
+        ):
+            return Hole(inner.node.name, node.name, mapped=mapped[0])
+        return None
+    if not isinstance(node.node, nodes.Name):
         return None
     if node.name == "join":
         if len(node.args) == 1 and isinstance(node.args[0], nodes.Const):
@@ -80,7 +108,7 @@ class Shape:
     """A template as literal text and holes, with the filter functions it calls."""
 
     parts: tuple[Part, ...]
-    filters: Mapping[str, Callable[[str], object]]
+    filters: Mapping[str, Callable[..., object]]
 
     @classmethod
     def of(cls, env: SandboxedEnvironment, template: str) -> Shape | None:
@@ -101,8 +129,14 @@ class Shape:
                 if hole is None:
                     return None
                 parts.append(hole)
-        used = {p.filter for p in parts if isinstance(p, Hole) and p.filter not in (None, "join")}
-        return cls(tuple(parts), {f: env.filters[f] for f in used if f is not None})
+        used = {
+            f
+            for p in parts
+            if isinstance(p, Hole)
+            for f in (p.filter, p.mapped)
+            if f is not None and f != "join"
+        }
+        return cls(tuple(parts), {f: env.filters[f] for f in used})
 
     def render(self, ctx: Mapping[str, object]) -> str | None:
         """Return what Jinja renders for ``ctx`` (before squashing), or None to let Jinja do it."""
@@ -118,6 +152,11 @@ class Shape:
                     return None
                 assert p.separator is not None
                 out.append(p.separator.join(value))
+            elif p.mapped is not None:
+                if type(value) is not list or any(type(v) is not str for v in value):
+                    return None
+                each = self.filters[p.mapped]
+                out.append(str(self.filters[p.filter or ""]([each(v) for v in value])))
             elif type(value) is not str:
                 return None  # missing (StrictUndefined raises), or not a plain string
             elif p.filter is None:
@@ -129,11 +168,19 @@ class Shape:
 
 @dataclass(frozen=True, slots=True)
 class FormulaShape:
-    """A formula template parsed once, with a placeholder id in each atom hole."""
+    """A formula template parsed once, with a placeholder id in each atom hole.
+
+    A list hole (``xs | map('ended') | conj``) has one placeholder atom too; it
+    becomes the tree the parser builds for the chain of its atoms (a chain is one
+    balanced tree whatever its parentheses), so the placeholder may not be an
+    operand of ``&`` or ``|`` (a chain would absorb it), and lists of fewer than
+    two go the straightforward way (no parentheses: ``TRUE`` or the atom alone).
+    """
 
     shape: Shape
     skeleton: s.Formula
-    holes: tuple[str, ...]  # the context variable of hole k (placeholder k)
+    holes: tuple[Hole, ...]  # hole k (placeholder k)
+    funcs: tuple[str, ...]  # the atom function of hole k
 
     @classmethod
     def of(cls, shape: Shape | None, squash: Callable[[str], str]) -> FormulaShape | None:
@@ -144,46 +191,67 @@ class FormulaShape:
         if '"' in literal or "\\" in literal or _PLACEHOLDER in literal:
             return None
         text: list[str] = []
-        holes: list[str] = []
+        holes: list[Hole] = []
         funcs: list[str] = []
         for p in shape.parts:
             if isinstance(p, str):
                 text.append(p)
-            elif p.filter in ATOM_FILTERS:
-                funcs.append(ATOM_FILTERS[p.filter])
-                text.append(f"{funcs[-1]}({_PLACEHOLDER}{len(holes)}__)")
-                holes.append(p.name)
-            else:
+                continue
+            atom = p.mapped if p.mapped is not None else p.filter
+            if atom not in ATOM_FILTERS:
                 return None  # a raw id could be any tokens
+            funcs.append(ATOM_FILTERS[atom])
+            text.append(f"{funcs[-1]}({_PLACEHOLDER}{len(holes)}__)")
+            holes.append(p)
         try:
             skeleton = parse_ctl(squash("".join(text)))
         except FormulaError:
             return None
         seen = [0] * len(holes)
-        for f in s.subformulas(skeleton):
+        for f, parent in _with_parents(skeleton):
             for word in _words(f):
                 if _PLACEHOLDER not in word:
                     continue
                 k = _hole_number(word, len(holes))
-                ok = (
-                    k is not None and isinstance(f, s.Call) and f.arg == word and f.func == funcs[k]
-                )
-                if not ok or k is None:
+                if k is None or not isinstance(f, s.Call) or f.arg != word or f.func != funcs[k]:
+                    return None
+                if holes[k].mapped is not None and isinstance(parent, s.And | s.Or):
                     return None
                 seen[k] += 1
         if any(n != 1 for n in seen):
             return None
-        return cls(shape, skeleton, tuple(holes))
+        return cls(shape, skeleton, tuple(holes), tuple(funcs))
 
     def parsed(self, ctx: Mapping[str, object]) -> s.Formula | None:
         """Return the formula the real text parses to (the skeleton with the binding's ids)."""
-        ids: list[str] = []
-        for name in self.holes:
-            value = ctx.get(name)
-            if type(value) is not str:
+        repl: list[s.Formula] = []
+        for hole, func in zip(self.holes, self.funcs, strict=True):
+            value = ctx.get(hole.name)
+            if hole.mapped is None:
+                if type(value) is not str:
+                    return None
+                repl.append(s.Call(func, value))
+                continue
+            if type(value) is not list or len(value) < 2 or any(type(v) is not str for v in value):
                 return None
-            ids.append(value)
-        return _substitute(self.skeleton, ids)
+            repl.append(balanced(JOINS[hole.filter or ""], [s.Call(func, v) for v in value]))
+        out = _substitute(self.skeleton, repl)
+        if any(h.mapped is not None for h in self.holes) and _depth(out) > MAX_NESTING:
+            return None  # the parser refuses it, in its words
+        return out
+
+
+def _with_parents(f: s.Formula) -> Iterator[tuple[s.Formula, s.Formula | None]]:
+    stack: list[tuple[s.Formula, s.Formula | None]] = [(f, None)]
+    while stack:
+        x, parent = stack.pop()
+        yield x, parent
+        stack.extend((c, x) for c in s.children(x))
+
+
+def _depth(f: s.Formula) -> int:
+    """Return the nesting depth of ``f`` as the parser counts it (a leaf is 1)."""
+    return 1 + max((_depth(c) for c in s.children(f)), default=0)
 
 
 def _words(f: s.Formula) -> tuple[str, ...]:
@@ -203,16 +271,16 @@ def _hole_number(word: str, n: int) -> int | None:
     return k if k < n and str(k) == digits else None
 
 
-def _substitute(f: s.Formula, ids: list[str]) -> s.Formula:
-    """Return ``f`` with placeholder ``k`` replaced by ``ids[k]`` (depth is bounded by the parser)."""
+def _substitute(f: s.Formula, repl: list[s.Formula]) -> s.Formula:
+    """Return ``f`` with placeholder atom ``k`` replaced by ``repl[k]`` (depth is bounded)."""
     if isinstance(f, s.Call):
         if f.arg.startswith(_PLACEHOLDER):
-            k = _hole_number(f.arg, len(ids))
+            k = _hole_number(f.arg, len(repl))
             assert k is not None
-            return s.Call(f.func, ids[k])
+            return repl[k]
         return f
     if isinstance(f, s.UNARY):
-        return type(f)(_substitute(f.arg, ids))
+        return type(f)(_substitute(f.arg, repl))
     if isinstance(f, s.BINARY):
-        return type(f)(_substitute(f.left, ids), _substitute(f.right, ids))
+        return type(f)(_substitute(f.left, repl), _substitute(f.right, repl))
     return f

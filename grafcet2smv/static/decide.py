@@ -39,8 +39,8 @@ def _points(f: s.Formula, hb: HappensBefore, pg: PlanGrafcet) -> list[int] | Non
     if isinstance(f, s.Call):
         if f.func == "done" and f.arg in hb.where:
             return [hb.end(f.arg)]
-        if f.func == "ended" and f.arg in hb.vehicles:
-            return [hb.ended(hb.vehicles.index(f.arg))]
+        if f.func == "ended" and f.arg in hb.mission_of_vehicle:
+            return [hb.ended(hb.mission_of_vehicle[f.arg])]
         if f.func == "var":
             return _points(s.Name(f.arg), hb, pg)
     if isinstance(f, s.Name):

@@ -24,6 +24,7 @@ from __future__ import annotations
 from collections import deque
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
+from functools import cached_property
 
 from ..plan.model import Plan
 
@@ -75,6 +76,14 @@ class HappensBefore:
     def k_of(self, x: int) -> int:
         """Return k of the point x = P(m, k)."""
         return x - self.offset[self.mission_of_node[x]] + 1
+
+    @cached_property
+    def mission_of_vehicle(self) -> dict[str, int]:
+        """Return the index of each vehicle's (first) mission."""
+        out: dict[str, int] = {}
+        for m, v in enumerate(self.vehicles):
+            out.setdefault(v, m)
+        return out
 
     def start(self, cmd: str) -> int:
         """Return S(cmd)."""

@@ -161,6 +161,12 @@ TRICKY = {
     ),
     "loop": ("mission", "AG ({% for c in commands %}{{ c | done }} | {% endfor %}FALSE)"),
     "branch": ("command", "{% if c == 'v1_1' %}EF {{ c | done }}{% else %}AG TRUE{% endif %}"),
+    # lists joined: a chain absorbs the list's atoms (not shortened), elsewhere it is one subtree
+    "list-in-chain": ("plan", "AG ({{ vehicles | map('ended') | conj }} & EF TRUE)"),
+    "list-alone": (
+        "plan",
+        "AF !{{ commands | map('done') | disj }} | AG EF ({{ vehicles | map('ended') | conj }})",
+    ),
     # a placeholder-looking literal
     "lookalike": ("command", "AG (active(__g2s_hole_0__) | {{ c | active }})"),
     # plain, with odd white space and the filters the shortcut knows
@@ -176,6 +182,7 @@ SELECT = {
         " second: {category: [motion, pick, place, hold]}, relation: [different-vehicles, same-place]}"
     ),
     "mission": "{scope: mission}",
+    "plan": "{scope: plan}",
     "command": "{scope: command, category: [motion]}",
 }
 
@@ -206,6 +213,7 @@ def test_templates_that_defeat_the_shortcut_give_the_same_instances_or_error(
     pgs = [plan_to_grafcet(generated(seed)) for seed in (0, 1, 3, 6)]
     pgs.append(plan_to_grafcet(load_plan(DATA / "odd_ids.json").plan))
     pgs.append(plan_to_grafcet(pipeline(4, 5, first="__g2s_hole_0__")))
+    pgs += [plan_to_grafcet(pipeline(n, 4)) for n in (1, 2, 9, 17)]
     outcomes = []
     for pg in pgs:
         try:
