@@ -40,6 +40,19 @@ def _matches(cmd: Command, f: CommandFilter, vocab: Vocabulary) -> bool:
     return not f.category or vocab.category_of(cmd.command) in f.category
 
 
+def _filtered(plan: Plan, f: CommandFilter, vocab: Vocabulary) -> list[Command]:
+    """Return the commands ``f`` takes, in plan order (decided once per command name)."""
+    taken: dict[str, bool] = {}
+    out = []
+    for c in plan.commands.values():
+        ok = taken.get(c.command)
+        if ok is None:
+            ok = taken[c.command] = _matches(c, f, vocab)
+        if ok:
+            out.append(c)
+    return out
+
+
 def places(plan: Plan) -> dict[str, tuple[float, float]]:
     """Return the place of every command that has one (see the module docstring)."""
     out: dict[str, tuple[float, float]] = {}
@@ -120,9 +133,9 @@ def bindings(sel: Selector, plan: Plan, vocab: Vocabulary) -> list[Binding]:
     if sel.scope == "command":
         f = CommandFilter(category=sel.category, command=sel.command)
         return [
-            Binding((c.id,), (c.id,), (vehicle(c.id),), {"c": c.id, "v": vehicle(c.id)})
-            for c in plan.commands.values()
-            if _matches(c, f, vocab)
+            Binding((c.id,), (c.id,), (v,), {"c": c.id, "v": v})
+            for c in _filtered(plan, f, vocab)
+            if (v := vehicle(c.id)) is not None
         ]
     if sel.scope == "condition":
         waiters: dict[str, list[str]] = {}
@@ -141,12 +154,12 @@ def bindings(sel: Selector, plan: Plan, vocab: Vocabulary) -> list[Binding]:
         ]
     assert sel.first is not None and sel.second is not None
     index = {cid: n for n, cid in enumerate(plan.commands)}
-    firsts = [c for c in plan.commands.values() if _matches(c, sel.first, vocab)]
-    seconds = [c for c in plan.commands.values() if _matches(c, sel.second, vocab)]
+    firsts = _filtered(plan, sel.first, vocab)
+    seconds = firsts if sel.second == sel.first else _filtered(plan, sel.second, vocab)
     symmetric = sel.first == sel.second and "second-after-first" not in sel.relation
     found: list[tuple[int, int]] = []
     where = places(plan) if "same-place" in sel.relation else {}
-    for a, candidates in _candidates(sel, plan, firsts, seconds):
+    for a, candidates in _candidates(sel, plan, firsts, seconds, where):
         for b in candidates:
             if a.id == b.id or (symmetric and index[b.id] < index[a.id]):
                 continue
@@ -163,7 +176,11 @@ def bindings(sel: Selector, plan: Plan, vocab: Vocabulary) -> list[Binding]:
 
 
 def _candidates(
-    sel: Selector, plan: Plan, firsts: list[Command], seconds: list[Command]
+    sel: Selector,
+    plan: Plan,
+    firsts: list[Command],
+    seconds: list[Command],
+    where: dict[str, tuple[float, float]],
 ) -> Iterator[tuple[Command, list[Command]]]:
     """Return, for each first command, the second commands it may be related to (a superset)."""
     rel = set(sel.relation)
@@ -181,21 +198,23 @@ def _candidates(
         for a in firsts:
             yield a, by_object.get(a.object, []) if a.object is not None else []
     elif "same-place" in rel:
-        yield from _close_pairs(plan, firsts, seconds)
+        yield from _close_pairs(plan, firsts, seconds, where)
     else:
         for a in firsts:
             yield a, seconds
 
 
 def _close_pairs(
-    plan: Plan, firsts: list[Command], seconds: list[Command]
+    plan: Plan,
+    firsts: list[Command],
+    seconds: list[Command],
+    where: dict[str, tuple[float, float]],
 ) -> Iterator[tuple[Command, list[Command]]]:
     """Return commands of different missions at the same place, by a sweep along x."""
     sd = plan.safety_distance
     mission_of = plan.mission_of
     first_ids = {c.id for c in firsts}
     second_ids = {c.id for c in seconds}
-    where = places(plan)
     points = sorted(
         (t[0], t[1], n, c)
         for n, c in enumerate({c.id: c for c in [*firsts, *seconds]}.values())
