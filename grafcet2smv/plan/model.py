@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 from functools import cached_property
-from typing import Annotated, Literal
+from typing import Annotated, Literal, cast
 
 from pydantic import (
     BaseModel,
@@ -21,12 +21,72 @@ from pydantic import (
     StrictStr,
     field_validator,
 )
+from pydantic.json_schema import JsonDict, JsonValue
 from pydantic_core import PydanticCustomError
 
 PLAN_FORMAT: Literal["grafcet2smv/plan@1"] = "grafcet2smv/plan@1"
 
 NonEmptyStr = Annotated[str, Field(min_length=1)]
 ParamValue = StrictBool | StrictInt | StrictFloat | StrictStr
+
+# The parameters whose type the format fixes, whatever the command (spec/plan-format.md):
+# a position or a speed is a JSON number, an object a non-empty string. Which
+# parameters a command needs is the property library's vocabulary, not the format.
+NUMBER_PARAMS = ("pos_x", "pos_y", "pos_z", "vel", "duration")
+POSITIVE_PARAMS = ("vel",)  # a speed of 0 would never arrive; a negative one means nothing
+NON_NEGATIVE_PARAMS = ("duration",)
+STRING_PARAMS = ("object",)
+POSITION_PARAMS = ("pos_x", "pos_y")  # both or neither: half a position locates nothing
+_TYPED = frozenset((*NUMBER_PARAMS, *STRING_PARAMS))
+
+
+def _param_schema() -> JsonDict:
+    """Return the JSON Schema of the typed parameters (for ``grafcet2smv schema``)."""
+    props: dict[str, JsonValue] = {}
+    for k in NUMBER_PARAMS:
+        props[k] = {"type": "number"}
+    for k in POSITIVE_PARAMS:
+        props[k] = {"type": "number", "exclusiveMinimum": 0}
+    for k in NON_NEGATIVE_PARAMS:
+        props[k] = {"type": "number", "minimum": 0}
+    for k in STRING_PARAMS:
+        props[k] = {"type": "string", "minLength": 1}
+    a, b = POSITION_PARAMS
+    return {"properties": props, "dependentRequired": {a: [b], b: [a]}}
+
+
+def describe(value: object) -> str:
+    """Return a JSON value as a message names it: ``the string '5'``, ``true``, ``7``."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if value is None:
+        return "null"
+    if isinstance(value, str):
+        return f"the string {value!r}"
+    if isinstance(value, list | tuple):
+        return "a list"
+    if isinstance(value, dict):
+        return "an object"
+    return str(value)
+
+
+def param_problem(key: str, value: object) -> str | None:
+    """Return what is wrong with the value of a parameter whose type the format fixes, if any."""
+    if key in NUMBER_PARAMS:
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            return f"must be a number, not {describe(value)}"
+        if not math.isfinite(value):
+            return f"must be a finite number, not {value}"
+        if key in POSITIVE_PARAMS and value <= 0:
+            return f"must be a number > 0, not {value}"
+        if key in NON_NEGATIVE_PARAMS and value < 0:
+            return f"must be a number >= 0, not {value}"
+    if key in STRING_PARAMS:
+        if not isinstance(value, str):
+            return f"must be a non-empty string, not {describe(value)}"
+        if not value:
+            return "must not be empty"
+    return None
 
 
 class _Frozen(BaseModel):
@@ -45,19 +105,48 @@ class Command(_Frozen):
 
     id: NonEmptyStr
     command: NonEmptyStr
-    params: dict[NonEmptyStr, ParamValue] = Field(default_factory=dict)
+    params: dict[NonEmptyStr, ParamValue] = Field(
+        default_factory=dict, json_schema_extra=_param_schema()
+    )
     conditions: tuple[NonEmptyStr, ...] = ()
 
     @field_validator("params")
     @classmethod
-    def _finite(cls, params: dict[str, ParamValue]) -> dict[str, ParamValue]:
+    def _typed(cls, params: dict[str, ParamValue]) -> dict[str, ParamValue]:
         for key, value in params.items():
+            # the common cases inline (this runs for every command of a plan)
+            t = type(value)
+            if t is float or t is int:
+                v = cast(float, value)
+                if (
+                    v - v == 0  # finite: inf - inf and nan - nan are nan
+                    and (v > 0 or key not in POSITIVE_PARAMS)
+                    and (v >= 0 or key not in NON_NEGATIVE_PARAMS)
+                    and key not in STRING_PARAMS
+                ):
+                    continue
+            elif t is str:
+                if key not in NUMBER_PARAMS and (value or key not in STRING_PARAMS):
+                    continue
+            elif key not in _TYPED:
+                continue  # a boolean
             if isinstance(value, float) and not math.isfinite(value):
                 raise PydanticCustomError(
                     "non_finite",
                     "parameter {key} must be a finite number, not {value}",
                     {"key": key, "value": str(value)},
                 )
+            problem = param_problem(key, value)
+            if problem is not None:
+                raise PydanticCustomError("param", "{message}", {"key": key, "message": problem})
+        a, b = POSITION_PARAMS
+        if (a in params) != (b in params):
+            given, other = (a, b) if a in params else (b, a)
+            raise PydanticCustomError(
+                "param",
+                "{message}",
+                {"key": given, "message": f"has no {other} beside it: a position needs both"},
+            )
         return params
 
     def number(self, key: str) -> float | None:
@@ -87,7 +176,8 @@ class Mission(_Frozen):
     commands: tuple[Command, ...] = Field(min_length=1)
 
 
-FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
+# strict: a JSON number, never a string or a boolean coerced into one
+FiniteFloat = Annotated[float, Field(strict=True, allow_inf_nan=False)]
 
 
 class Area(_Frozen):
@@ -103,7 +193,7 @@ class Plan(_Frozen):
 
     format: Literal["grafcet2smv/plan@1"] = PLAN_FORMAT
     name: str | None = None
-    safety_distance: Annotated[float, Field(ge=0, allow_inf_nan=False)] = 0.0
+    safety_distance: Annotated[float, Field(ge=0, strict=True, allow_inf_nan=False)] = 0.0
     vehicles: tuple[Vehicle, ...] = Field(min_length=1)
     missions: tuple[Mission, ...] = Field(min_length=1)
     areas: tuple[Area, ...] = ()

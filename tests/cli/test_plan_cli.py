@@ -309,7 +309,8 @@ def test_not_an_object_and_empty_file(tmp_path, capsys):
     assert _one_error(capsys, path) == f"error: {path}:1:1: malformed JSON: Expecting value"
 
 
-def test_a_ten_megabyte_plan_is_refused_before_parsing(tmp_path, capsys):
+def test_a_ten_megabyte_plan_is_refused_before_parsing(tmp_path, capsys, monkeypatch):
+    monkeypatch.setenv("GRAFCET2SMV_MAX_PLAN_BYTES", "8000000")
     data = copy.deepcopy(HANDOVER)
     cmds = [
         {
@@ -326,9 +327,13 @@ def test_a_ten_megabyte_plan_is_refused_before_parsing(tmp_path, capsys):
     assert size > 10_000_000
     line = _one_error(capsys, path)
     assert line == (
-        f"error: {path}: plan is {size / 1e6:.1f} MB, above the 8.4 MB limit"
+        f"error: {path}: plan is {size / 1e6:.1f} MB, above the 8.0 MB limit"
         " (set GRAFCET2SMV_MAX_PLAN_BYTES to raise it)"
     )
+    # the default limit (64 MiB) guards memory, not plan size: the same plan is read
+    monkeypatch.delenv("GRAFCET2SMV_MAX_PLAN_BYTES")
+    line = _one_error(capsys, path)
+    assert "above the" not in line and "missions[1].commands[0].conditions[0]" in line
 
 
 def test_a_ten_megabyte_plan_with_an_error_at_the_end(tmp_path, capsys, monkeypatch):
@@ -476,9 +481,22 @@ def test_schema_validates_the_examples_and_rejects_broken_plans(capsys):
         {**HANDOVER, "safety_distance": -1},
         {**HANDOVER, "vehicles": [{"id": "ugv"}]},
     ]
-    data = copy.deepcopy(HANDOVER)
-    data["missions"][0]["commands"][1]["params"]["vel"] = [1]
-    broken.append(data)
+    for key, value in [
+        ("vel", [1]),
+        ("vel", 0),
+        ("vel", "fast"),
+        ("pos_x", "2"),
+        ("pos_x", True),
+        ("pos_y", None),
+        ("object", 7),
+    ]:
+        data = copy.deepcopy(HANDOVER)
+        params = data["missions"][0]["commands"][1]["params"]
+        params[key] = value
+        if value is None:
+            del params[key]
+        broken.append(data)
+    broken.append({**HANDOVER, "safety_distance": "0.5"})
     for plan in broken:
         assert not validator.is_valid(plan), plan
 
