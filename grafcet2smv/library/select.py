@@ -57,8 +57,24 @@ def _filtered(plan: Plan, f: CommandFilter, vocab: Vocabulary) -> list[Command]:
     return out
 
 
+_last_places: tuple[Plan, dict[str, tuple[float, float]]] | None = None
+
+
 def places(plan: Plan) -> dict[str, tuple[float, float]]:
-    """Return the place of every command that has one (see the module docstring)."""
+    """Return the place of every command that has one (see the module docstring).
+
+    The last plan's places are kept: several selectors of one plan ask for them, and
+    a plan is frozen. Callers only read the dict.
+    """
+    global _last_places
+    if _last_places is not None and _last_places[0] is plan:
+        return _last_places[1]
+    out = _places(plan)
+    _last_places = (plan, out)
+    return out
+
+
+def _places(plan: Plan) -> dict[str, tuple[float, float]]:
     out: dict[str, tuple[float, float]] = {}
     for m in plan.missions:
         here: tuple[float, float] | None = None

@@ -45,12 +45,15 @@ def _containers(data: Any) -> list[Any]:
     """Return the objects and arrays of a JSON value in document (pre-)order, iteratively."""
     out: list[Any] = []
     stack = [data]
+    pop, push, append = stack.pop, stack.extend, out.append
+    both = (dict, list)  # a tuple: isinstance is faster with it than with a union
     while stack:
-        node = stack.pop()
-        out.append(node)
-        kids = [c for c in (node.values() if isinstance(node, dict) else node) if _is_container(c)]
-        kids.reverse()
-        stack.extend(kids)
+        node = pop()
+        append(node)
+        kids = [c for c in (node.values() if isinstance(node, dict) else node) if isinstance(c, both)]
+        if kids:
+            kids.reverse()
+            push(kids)
     return out
 
 
@@ -115,7 +118,7 @@ class PositionIndex:
 
     def _find(self, path: Sequence[str | int]) -> tuple[int, int] | None:
         """Return (offset, line) of the value at ``path`` or of its deepest existing parent."""
-        index = self._index()
+        index = self._where if self._where is not None else self._index()
         node = self._data
         best = index.get(id(node))
         if best is None:  # a scalar document, or text and data disagree
@@ -128,7 +131,7 @@ class PositionIndex:
                 node = node[key]
             else:
                 return best
-            found = index.get(id(node)) if _is_container(node) else None
+            found = index.get(id(node)) if isinstance(node, (dict, list)) else None
             if found is None:  # a scalar: look for it in its parent
                 try:
                     off = _child_offset(self._text, best[0], key)
