@@ -199,11 +199,11 @@ class HappensBefore:
 
     def cycles(self) -> list[list[Wait]]:
         """Return one cycle per strongly connected component of the dead points."""
-        import networkx as nx
-
         dead = self.dead_nodes()
         if not dead:
             return []
+        import networkx as nx  # only when there is a cycle: the import costs 0.3 s
+
         g = nx.DiGraph()
         dead_set = set(dead)
         for x in dead:

@@ -134,58 +134,61 @@ def plan_to_grafcet(plan: Plan) -> PlanGrafcet:
         for d in c.conditions:
             waiters[d].append(c.id)
 
+    # The loops below run once per command of plans of 100,000 commands: names are
+    # made once and reused, and the constructors are local names.
+    input_kind, output_kind = VarKind.INPUT, VarKind.OUTPUT
     for i, mission in enumerate(plan.missions, start=1):
         mi, veh = i - 1, mission.vehicle
         init = step_name(i, 0, width)
         steps.append(Step(init, initial=True, comment=f"{veh}: initial step"))
         s_origin[init] = StepOrigin(mi, veh, None, 0)
         names = [init]
-        for k, cmd in enumerate(mission.commands, start=1):
-            s = step_name(i, k, width)
+        cmds = mission.commands
+        finished: list[Var] = []
+        for k, cmd in enumerate(cmds, start=1):
+            cid = cmd.id
+            s = f"{i}{k:0{width}d}"  # step_name(i, k, width)
             names.append(s)
             text = describe(cmd)
-            steps.append(Step(s, comment=f"{veh}: {cmd.id} ({text})"))
-            s_origin[s] = StepOrigin(mi, veh, cmd.id, k)
-            command_step[cmd.id] = s
-            fin, out = f"{cmd.id}Finished", f"{cmd.id}Cmd"
-            command_input[cmd.id], command_output[cmd.id] = fin, out
-            inputs.append(VarDecl(fin, VarKind.INPUT, comment=f"{cmd.id} has finished"))
-            outputs.append(VarDecl(out, VarKind.OUTPUT, comment=text))
-            v_origin[fin] = VariableOrigin("finished", cmd.id)
-            v_origin[out] = VariableOrigin("command", cmd.id)
+            steps.append(Step(s, comment=f"{veh}: {cid} ({text})"))
+            s_origin[s] = StepOrigin(mi, veh, cid, k)
+            command_step[cid] = s
+            fin, out = f"{cid}Finished", f"{cid}Cmd"
+            command_input[cid], command_output[cid] = fin, out
+            finished.append(Var(fin))
+            inputs.append(VarDecl(fin, input_kind, comment=f"{cid} has finished"))
+            outputs.append(VarDecl(out, output_kind, comment=text))
+            v_origin[fin] = VariableOrigin("finished", cid)
+            v_origin[out] = VariableOrigin("command", cid)
             actions.append(ContinuousAction(s, out, TRUE, label=text))
-            if cmd.id in cond_var:
+            if cid in cond_var:
                 actions.append(
                     StoredAction(
                         s,
-                        cond_var[cmd.id],
+                        cond_var[cid],
                         Const(True),
                         "deactivation",
-                        label=f"{cond_var[cmd.id]} := 1",
+                        label=f"{cond_var[cid]} := 1",
                     )
                 )
         mission_steps[veh] = tuple(names)
-        cmds = mission.commands
+        last = len(cmds)
         for k, s in enumerate(names):
-            leaving = cmds[k - 1] if k > 0 else None
-            entering = cmds[k] if k < len(cmds) else None
-            parts: list[Expr] = [Var(f"{leaving.id}Finished")] if leaving else [TRUE]
-            conds = entering.conditions if entering else ()
-            parts += [Var(cond_var[d]) for d in conds]
-            post = (names[k + 1],) if entering else ()
+            leaving = cmds[k - 1].id if k > 0 else None
+            entering = cmds[k] if k < last else None
+            conds = entering.conditions if entering is not None else ()
+            first: Expr = finished[k - 1] if k > 0 else TRUE
+            receptivity = conj(first, *(Var(cond_var[d]) for d in conds)) if conds else first
+            post = (names[k + 1],) if entering is not None else ()
             t = f"t{s}"
-            comment = f"{veh}: {leaving.id if leaving else 'start'} -> {entering.id if entering else 'end'}"
-            transitions.append(
-                Transition(t, (s,), post, conj(*parts) if len(parts) > 1 else parts[0], comment)
+            after = entering.id if entering is not None else None
+            comment = (
+                f"{veh}: {leaving if leaving is not None else 'start'}"
+                f" -> {after if after is not None else 'end'}"
             )
-            t_origin[t] = TransitionOrigin(
-                mi,
-                veh,
-                leaving.id if leaving else None,
-                entering.id if entering else None,
-                tuple(conds),
-            )
-            if not entering:
+            transitions.append(Transition(t, (s,), post, receptivity, comment))
+            t_origin[t] = TransitionOrigin(mi, veh, leaving, after, tuple(conds))
+            if entering is None:
                 final[veh] = t
     for d in awaited:
         internals.append(
