@@ -68,69 +68,75 @@ def resolve(
     resolves the same way wherever it is; only successes are kept).
     """
 
-    def atom(x: s.Formula) -> s.Formula:
-        if isinstance(x, s.Call):
-            if x.func == "step":
-                if x.arg not in g.step_by_name:
-                    raise _unknown("step", x.arg, list(g.step_by_name))
-                return s.Pred(StepVar(x.arg), s.to_text(x))
-            if x.func == "var":
-                return atom(s.Name(x.arg)) if x.arg in g.variable_by_name else _fail_var(x.arg)
-            if x.func in PLAN_FUNCS:
-                if trace is None:
-                    raise FormulaError(
-                        f"{x.func}(...) needs a plan; this GRAFCET has no plan behind it"
-                    )
-                return s.Pred(plan_atom(x.func, x.arg, g, trace), s.to_text(x))
-            raise FormulaError(
-                f"unknown atom function {x.func!r}; known: {', '.join(PLAN_FUNCS)}, step, var"
+    # module-level helpers, not closures: a recursive closure is a reference cycle that
+    # would keep the GRAFCET alive until the cycle collector finds it
+    return _go(f, g, trace, memo)
+
+
+def _go(
+    x: s.Formula, g: Grafcet, trace: TraceMap | None, memo: dict[s.Formula, s.Formula] | None
+) -> s.Formula:
+    if isinstance(x, s.LEAVES):
+        if memo is None:
+            return _atom(x, g, trace)
+        done = memo.get(x)
+        if done is None:
+            done = memo[x] = _atom(x, g, trace)
+        return done
+    if isinstance(x, s.UNARY):
+        return type(x)(_go(x.arg, g, trace, memo))
+    if isinstance(x, s.BINARY):
+        return type(x)(_go(x.left, g, trace, memo), _go(x.right, g, trace, memo))
+    raise TypeError(repr(x))
+
+
+def _atom(x: s.Formula, g: Grafcet, trace: TraceMap | None) -> s.Formula:
+    if isinstance(x, s.Call):
+        if x.func == "step":
+            if x.arg not in g.step_by_name:
+                raise _unknown("step", x.arg, list(g.step_by_name))
+            return s.Pred(StepVar(x.arg), s.to_text(x))
+        if x.func == "var":
+            return (
+                _atom(s.Name(x.arg), g, trace) if x.arg in g.variable_by_name else _fail_var(x.arg)
             )
-        if isinstance(x, s.Name):
-            if x.name in FLAGS:
-                return s.Flag(x.name)
-            decl = g.variable_by_name.get(x.name)
-            if decl is not None:
-                if decl.kind == VarKind.INPUT:
-                    raise FormulaError(
-                        f"{x.name!r} is an input; inputs belong to events, not states, and are not atoms"
-                    )
-                if not decl.is_bool:
-                    raise FormulaError(
-                        f"{x.name!r} is an integer; compare it, e.g. '{x.name} >= 1'"
-                    )
-                return s.Pred(Var(x.name), x.name)
-            if x.name.startswith("X") and x.name[1:] in g.step_by_name:
-                return s.Pred(StepVar(x.name[1:]), x.name)
-            known = (
-                [f"X{n}" for n in g.step_by_name]
-                + [v.name for v in g.variables if v.kind != VarKind.INPUT]
-                + list(FLAGS)
-            )
-            raise _unknown("atom", x.name, known)
-        if isinstance(x, s.Compare):
-            decl = g.variable_by_name.get(x.name)
-            if decl is None or decl.is_bool or decl.kind == VarKind.INPUT:
+        if x.func in PLAN_FUNCS:
+            if trace is None:
                 raise FormulaError(
-                    f"{x.name!r} is not an integer variable that a state can be compared on"
+                    f"{x.func}(...) needs a plan; this GRAFCET has no plan behind it"
                 )
-            return s.Pred(Cmp(x.op, IntVar(x.name), IntConst(x.value)), s.to_text(x))
-        return x
-
-    def go(x: s.Formula) -> s.Formula:
-        if isinstance(x, s.LEAVES):
-            if memo is None:
-                return atom(x)
-            done = memo.get(x)
-            if done is None:
-                done = memo[x] = atom(x)
-            return done
-        if isinstance(x, s.UNARY):
-            return type(x)(go(x.arg))
-        if isinstance(x, s.BINARY):
-            return type(x)(go(x.left), go(x.right))
-        raise TypeError(repr(x))
-
-    return go(f)
+            return s.Pred(plan_atom(x.func, x.arg, g, trace), s.to_text(x))
+        raise FormulaError(
+            f"unknown atom function {x.func!r}; known: {', '.join(PLAN_FUNCS)}, step, var"
+        )
+    if isinstance(x, s.Name):
+        if x.name in FLAGS:
+            return s.Flag(x.name)
+        decl = g.variable_by_name.get(x.name)
+        if decl is not None:
+            if decl.kind == VarKind.INPUT:
+                raise FormulaError(
+                    f"{x.name!r} is an input; inputs belong to events, not states, and are not atoms"
+                )
+            if not decl.is_bool:
+                raise FormulaError(f"{x.name!r} is an integer; compare it, e.g. '{x.name} >= 1'")
+            return s.Pred(Var(x.name), x.name)
+        if x.name.startswith("X") and x.name[1:] in g.step_by_name:
+            return s.Pred(StepVar(x.name[1:]), x.name)
+        known = (
+            [f"X{n}" for n in g.step_by_name]
+            + [v.name for v in g.variables if v.kind != VarKind.INPUT]
+            + list(FLAGS)
+        )
+        raise _unknown("atom", x.name, known)
+    if isinstance(x, s.Compare):
+        decl = g.variable_by_name.get(x.name)
+        if decl is None or decl.is_bool or decl.kind == VarKind.INPUT:
+            raise FormulaError(
+                f"{x.name!r} is not an integer variable that a state can be compared on"
+            )
+        return s.Pred(Cmp(x.op, IntVar(x.name), IntConst(x.value)), s.to_text(x))
+    return x
 
 
 def _fail_var(name: str) -> s.Formula:

@@ -27,7 +27,7 @@ from ..errors import FormulaError, InputError
 from ..resources import asset_dir
 from ..transform.plan_to_grafcet import PlanGrafcet
 from .load import Library, LoadedPattern
-from .select import Binding, bindings, unplaced
+from .select import Binding, bindings, places, unplaced
 from .shape import ATOM_FILTERS, FormulaShape, Shape
 
 
@@ -174,7 +174,9 @@ def instantiate_pattern(
     formula_shape = Shape.of(env, p.formula) if fast and p.formula is not None else None
     skeleton = FormulaShape.of(formula_shape, squash)
     plan_name = pg.plan.name or ""
-    for b in bindings(p.select, pg.plan, library.vocabulary):
+    # one same-place selector asks for the places twice (bindings, unplaced)
+    where = places(pg.plan) if "same-place" in p.select.relation else None
+    for b in bindings(p.select, pg.plan, library.vocabulary, where):
         ctx = {**b.context, "plan_name": plan_name}
         raw = title_shape.render(ctx) if title_shape is not None else None
         title = squash(raw) if raw is not None else render(env, lp, "title", p.title, ctx, compiled)
@@ -198,7 +200,7 @@ def instantiate_pattern(
                 line=lp.line_of(["formula"]),
             ) from None
         out.append(Instance(iid, lp, title, b, text, parsed, resolved))
-    for c in unplaced(p.select, pg.plan, library.vocabulary):
+    for c in unplaced(p.select, pg.plan, library.vocabulary, where):
         v = pg.plan.missions[pg.plan.mission_of[c.id]].vehicle
         why = (
             f"{c.id} ({c.command}, a command of unknown kind) has no known place:"

@@ -57,21 +57,9 @@ def _filtered(plan: Plan, f: CommandFilter, vocab: Vocabulary) -> list[Command]:
     return out
 
 
-_last_places: tuple[Plan, dict[str, tuple[float, float]]] | None = None
-
-
 def places(plan: Plan) -> dict[str, tuple[float, float]]:
-    """Return the place of every command that has one (see the module docstring).
-
-    The last plan's places are kept: several selectors of one plan ask for them, and
-    a plan is frozen. Callers only read the dict.
-    """
-    global _last_places
-    if _last_places is not None and _last_places[0] is plan:
-        return _last_places[1]
-    out = _places(plan)
-    _last_places = (plan, out)
-    return out
+    """Return the place of every command that has one (see the module docstring)."""
+    return _places(plan)
 
 
 def _places(plan: Plan) -> dict[str, tuple[float, float]]:
@@ -124,8 +112,13 @@ def _related(
     return True
 
 
-def bindings(sel: Selector, plan: Plan, vocab: Vocabulary) -> list[Binding]:
-    """Return the bindings of ``sel`` in ``plan``, in plan order."""
+def bindings(
+    sel: Selector,
+    plan: Plan,
+    vocab: Vocabulary,
+    where: dict[str, tuple[float, float]] | None = None,
+) -> list[Binding]:
+    """Return the bindings of ``sel`` in ``plan``, in plan order (``where``: ``places(plan)``)."""
     missions, mission_of = plan.missions, plan.mission_of
 
     def vehicle(cid: str) -> str:
@@ -178,7 +171,10 @@ def bindings(sel: Selector, plan: Plan, vocab: Vocabulary) -> list[Binding]:
     seconds = firsts if sel.second == sel.first else _filtered(plan, sel.second, vocab)
     symmetric = sel.first == sel.second and "second-after-first" not in sel.relation
     found: list[tuple[int, int]] = []
-    where = places(plan) if "same-place" in sel.relation else {}
+    if "same-place" not in sel.relation:
+        where = {}
+    elif where is None:
+        where = places(plan)
     for a, candidates in _candidates(sel, plan, firsts, seconds, where):
         for b in candidates:
             if a.id == b.id or (symmetric and index[b.id] < index[a.id]):
@@ -195,7 +191,12 @@ def bindings(sel: Selector, plan: Plan, vocab: Vocabulary) -> list[Binding]:
     return out
 
 
-def unplaced(sel: Selector, plan: Plan, vocab: Vocabulary) -> list[Command]:
+def unplaced(
+    sel: Selector,
+    plan: Plan,
+    vocab: Vocabulary,
+    where: dict[str, tuple[float, float]] | None = None,
+) -> list[Command]:
     """Return the unknown commands a same-place selector takes but cannot locate.
 
     An unknown command without pos_x/pos_y before any motion of its vehicle has no
@@ -205,7 +206,8 @@ def unplaced(sel: Selector, plan: Plan, vocab: Vocabulary) -> list[Command]:
     if sel.scope != "pair" or "same-place" not in sel.relation:
         return []
     assert sel.first is not None and sel.second is not None
-    where = places(plan)
+    if where is None:
+        where = places(plan)
     return [
         c
         for c in plan.commands.values()
