@@ -194,6 +194,8 @@ _PREC = {Iff: 1, Implies: 2, Or: 3, And: 4}
 
 def to_text(f: Formula) -> str:
     """Return ``f`` in NuSMV notation (as the user would write it)."""
+    if isinstance(f, Call):  # the text of every resolved plan atom: no walk needed
+        return f"{f.func}({_arg(f.arg)})"
 
     def go(x: Formula, parent: int) -> str:
         if isinstance(x, Bool):

@@ -116,6 +116,8 @@ _QUOTED = re.compile(r'"(?:[^"\\]|\\.)*"', re.S)
 def squash(text: str) -> str:
     """Return ``text`` on one line: runs of white space become one space, except inside
     quoted atom arguments (an id may hold any character, line separators included)."""
+    if text.isprintable() and "  " not in text and text[:1] != " " and text[-1:] != " ":
+        return text  # nothing to collapse: ' ' is the only white space a printable text has
     out, pos = [], 0
     for m in _QUOTED.finditer(text):
         out.append(re.sub(r"\s+", " ", text[pos : m.start()]))

@@ -242,3 +242,25 @@ def test_shape_refuses_what_is_not_plain_text_and_outputs() -> None:
     assert shape.render({"a": "p q", "w": ["1", "2"]}) == 'x active("p q") 1, 2'
     assert shape.render({"a": 3, "w": []}) is None  # not a string: Jinja's way
     assert shape.render({"w": []}) is None  # missing: StrictUndefined's error
+
+
+def _squash_by_regex(text: str) -> str:
+    """squash as it was before its shortcut for texts with nothing to collapse."""
+    import re
+
+    out, pos = [], 0
+    for m in re.finditer(r'"(?:[^"\\]|\\.)*"', text, re.S):
+        out.append(re.sub(r"\s+", " ", text[pos : m.start()]))
+        out.append(m.group(0))
+        pos = m.end()
+    out.append(re.sub(r"\s+", " ", text[pos:]))
+    return "".join(out).strip()
+
+
+def test_squash_shortcut_equals_the_regex_way() -> None:
+    rng = random.Random(7)
+    alphabet = ["a", " ", "  ", '"', "\\", "\n", "\t", "\xa0", "\u2028", "\x1c", "\x85", "\u3000"]
+    alphabet += ["é", "(", "\u200b", "\ufeff"]
+    for _ in range(20000):
+        text = "".join(rng.choice(alphabet) for _ in range(rng.randint(0, 12)))
+        assert squash(text) == _squash_by_regex(text), repr(text)
