@@ -59,10 +59,6 @@ def _filtered(plan: Plan, f: CommandFilter, vocab: Vocabulary) -> list[Command]:
 
 def places(plan: Plan) -> dict[str, tuple[float, float]]:
     """Return the place of every command that has one (see the module docstring)."""
-    return _places(plan)
-
-
-def _places(plan: Plan) -> dict[str, tuple[float, float]]:
     out: dict[str, tuple[float, float]] = {}
     for m in plan.missions:
         here: tuple[float, float] | None = None
