@@ -8,6 +8,8 @@ either unresolved names as written (``Name``, ``Call``) or, after
 
 from __future__ import annotations
 
+import json
+import re
 from collections.abc import Iterator
 from dataclasses import dataclass
 
@@ -192,6 +194,8 @@ _PREC = {Iff: 1, Implies: 2, Or: 3, And: 4}
 
 def to_text(f: Formula) -> str:
     """Return ``f`` in NuSMV notation (as the user would write it)."""
+    if isinstance(f, Call):  # the text of every resolved plan atom: no walk needed
+        return f"{f.func}({_arg(f.arg)})"
 
     def go(x: Formula, parent: int) -> str:
         if isinstance(x, Bool):
@@ -233,11 +237,10 @@ def to_text(f: Formula) -> str:
     return go(f, 0)
 
 
+_PLAIN = re.compile(r"[A-Za-z_][A-Za-z0-9_.\-]*")
+
+
 def _arg(a: str) -> str:
-    import re
-
-    if re.fullmatch(r"[A-Za-z_][A-Za-z0-9_.\-]*", a):
+    if _PLAIN.fullmatch(a):
         return a
-    import json
-
     return json.dumps(a, ensure_ascii=False)
