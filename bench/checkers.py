@@ -21,7 +21,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from generate import generate  # noqa: E402
+from generate import generate, pipeline  # noqa: E402
 
 from grafcet2smv.check.base import Query, Target, get_checker  # noqa: E402
 from grafcet2smv.ctl.parser import parse_ctl  # noqa: E402
@@ -105,7 +105,14 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument(
         "--handover", action="store_true", help="also time examples/package_handover.json"
     )
-    ap.add_argument("--strategy", default=None, help="embedded: linear or squaring")
+    ap.add_argument(
+        "--strategy", default=None, help="embedded: collapsed (default), linear or squaring"
+    )
+    ap.add_argument(
+        "--pipeline",
+        action="store_true",
+        help="the pipeline shape: a handover every third command (generate.pipeline)",
+    )
     ap.add_argument(
         "--largest", type=float, default=None, help="grow N (M=20) until this many seconds"
     )
@@ -122,7 +129,7 @@ def main(argv: list[str] | None = None) -> int:
         )
     for size in args.sizes:
         n, m = (int(x) for x in size.split("x"))
-        rows.append((size, plan_of(generate(n, m))))
+        rows.append((size, plan_of(pipeline(n, m) if args.pipeline else generate(n, m))))
     for label, pg in rows:
         for b in backends:
             opts = {"strategy": args.strategy} if args.strategy and b == "embedded" else {}

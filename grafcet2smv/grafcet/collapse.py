@@ -29,7 +29,7 @@ the transition into t's upstream step,
 
 because a receptivity false at the end was false all along (monotone), and one
 true at the end lets no token rest upstream of it in the stable end situation
-(proof in docs/exports.md, "Collapsed events"). The actual firings are the
+(docs/checking.md, "Plans: collapsed events"). The actual firings are the
 least solution of these equations (each is justified by earlier micro-steps);
 ``order`` lists the transitions by strongly connected components of the
 equations' dependency graph, in topological order, so that a checker solves

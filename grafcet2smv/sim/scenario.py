@@ -154,8 +154,10 @@ def parse_scenario(text: str, source: str = "<scenario>") -> Scenario:
             line=mark.line + 1 if mark else None,
             column=mark.column + 1 if mark else None,
         ) from None
-    if data is None:
-        data = {}
+    if data is None:  # an empty file is not silently the default scenario
+        raise InputError(
+            "the scenario is empty (write {} for the default one)", source=source, line=1
+        )
     if not isinstance(data, dict):
         raise InputError("a scenario must be a mapping", source=source, line=1)
     try:
