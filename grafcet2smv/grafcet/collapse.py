@@ -49,7 +49,7 @@ events; ``rest_s`` is monotone, so that is "false forever".
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from .expr import TRUE, And, Const, Expr, Var, variables
 from .model import Grafcet, VarKind
@@ -233,7 +233,7 @@ def collapse(g: Grafcet) -> Collapsed:
             cond, key=lambda c: min(index[m] for m in cond.nodes[c]["members"])
         )
     )
-    return Collapsed(g, ce.chains, ce.rules, order, ce.writers, ce.chain_of)
+    return replace(ce, order=order)
 
 
 def collapsible(g: Grafcet) -> Collapsed | None:

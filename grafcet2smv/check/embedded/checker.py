@@ -7,6 +7,7 @@ from collections.abc import Sequence
 
 from ...ctl import syntax as s
 from ...grafcet.collapse import collapsible
+from ...grafcet.model import Grafcet
 from ..base import (
     COMMANDS_FINISH,
     Availability,
@@ -23,7 +24,7 @@ from .encoding import Encoding, EncodingError, encode
 from .event import STRATEGIES
 from .fixpoint import Evaluator
 from .model import SymbolicModel, build_model
-from .relational import NotRelational, RelationalModel, build_relational, pick
+from .relational import RelationalModel, build_relational, pick, relational_for
 from .witness import Path, Witnesses
 
 NAME = "embedded"
@@ -81,9 +82,8 @@ class EmbeddedChecker:
         model: SymbolicModel | RelationalModel | None = None
         ev: Evaluator | None = None
         try:
-            ce = collapsible(target.grafcet) if self.strategy == "collapsed" else None
-            enc = encode(target.grafcet, collapsed=ce)
-            model = _model(enc, justice, clock, self.strategy)
+            model = _model(target.grafcet, justice, clock, self.strategy)
+            enc = model.enc
             restrict = self.restrict or isinstance(model, RelationalModel)
             reach = model.reachable() if self.reachability or restrict else enc.bdd.true
             universe = reach if restrict else enc.bdd.true
@@ -127,21 +127,20 @@ class EmbeddedChecker:
     def _one(
         self, ev: Evaluator, q: Query, assumption: str, states: int | None, t0: float
     ) -> Result:
-        enc = ev.model.enc
-        fast = self._reachability(ev, q, assumption, states, t0)
-        if fast is not None:
-            return fast
-        init = _assignment(enc)
-        sat = ev.sat(q.formula)
-        holds = bool(ev.bdd.let(init, sat) == ev.bdd.true)
-        status = Status.HOLDS if holds else Status.VIOLATED
-        trace, note = None, ""
-        if self.traces:
-            universal = s.is_universal_top(q.formula)
-            if status is Status.VIOLATED and universal:
-                trace, note = self._trace(ev, init, s.Not(q.formula), "counterexample")
-            elif status is Status.HOLDS and not universal:
-                trace, note = self._trace(ev, init, q.formula, "witness")
+        decided = self._reachability(ev, q)
+        if decided is not None:
+            status, trace, note = *decided, ""
+        else:
+            init = _assignment(ev.model.enc)
+            holds = bool(ev.bdd.let(init, ev.sat(q.formula)) == ev.bdd.true)
+            status = Status.HOLDS if holds else Status.VIOLATED
+            trace, note = None, ""
+            if self.traces:
+                universal = s.is_universal_top(q.formula)
+                if status is Status.VIOLATED and universal:
+                    trace, note = self._trace(ev, init, s.Not(q.formula), "counterexample")
+                elif status is Status.HOLDS and not universal:
+                    trace, note = self._trace(ev, init, q.formula, "witness")
         return Result(
             property=q.id,
             formula=q.text or s.to_text(q.formula),
@@ -155,17 +154,14 @@ class EmbeddedChecker:
             extra={"micro_step_iterations": ev.model.evolution.iterations},
         )
 
-    def _reachability(
-        self, ev: Evaluator, q: Query, assumption: str, states: int | None, t0: float
-    ) -> Result | None:
-        """Return the verdict of EF p / AG p (p without time) from the reachable states, or None.
+    def _reachability(self, ev: Evaluator, q: Query) -> tuple[Status, Trace | None] | None:
+        """Return the verdict and trace of EF p / AG p (p without time), or None.
 
         With the relational model every set lies inside the forward-reachable states, so
         EF p holds iff some reachable fair state satisfies p, AG p iff none violates it; the
         trace is a shortest path of events through the breadth-first rings.
         """
-        model = ev.model
-        f = q.formula
+        model, f = ev.model, q.formula
         if not isinstance(model, RelationalModel) or not isinstance(f, s.EF | s.AG):
             return None
         if not s.is_propositional(f.arg):
@@ -174,26 +170,14 @@ class EmbeddedChecker:
         target = (p if isinstance(f, s.EF) else ev.universe & ~p) & ev.fair
         found = target != ev.bdd.false
         status = Status.HOLDS if found == isinstance(f, s.EF) else Status.VIOLATED
-        trace = None
-        if self.traces and found:
-            path = model.path_to(target)
-            assert path is not None, "a reachable target without a path"
-            enc = model.enc
-            start = pick(enc, enc.initial)
-            kind = "witness" if isinstance(f, s.EF) else "counterexample"
-            tstates = [enc.decode(start)] + [enc.decode(st, ins) for ins, st in path]
-            trace = Trace(kind, tuple(tstates), None)
-        return Result(
-            property=q.id,
-            formula=q.text or s.to_text(q.formula),
-            status=status,
-            backend=NAME,
-            assumption=assumption,
-            time_s=time.monotonic() - t0,
-            states=states,
-            trace=trace,
-            extra={"micro_step_iterations": 1},
-        )
+        if not (self.traces and found):
+            return status, None
+        path = model.path_to(target)
+        assert path is not None, "a reachable target without a path"
+        enc = model.enc
+        kind = "witness" if isinstance(f, s.EF) else "counterexample"
+        states = [enc.decode(_assignment(enc))] + [enc.decode(st, ins) for ins, st in path]
+        return status, Trace(kind, tuple(states), None)
 
     def _trace(
         self, ev: Evaluator, init: dict[str, bool], f: s.Formula, kind: str
@@ -229,26 +213,18 @@ class EmbeddedChecker:
 
 
 def _model(
-    enc: Encoding, justice: Sequence[Justice], clock: Clock, strategy: str
+    g: Grafcet, justice: Sequence[Justice], clock: Clock, strategy: str
 ) -> SymbolicModel | RelationalModel:
-    """Return the relational model where the GRAFCET and the justice allow it, else F*."""
-    if enc.collapsed is not None:
-        try:
-            return build_relational(enc, justice, clock)
-        except NotRelational:
-            pass
-    return build_model(enc, justice, clock, strategy)
+    """Return the relational model where the GRAFCET and the justice allow it (strategy
+    "collapsed"), else the micro-step event function ("linear" for "collapsed")."""
+    if strategy == "collapsed":
+        ce = collapsible(g)
+        if ce is not None and relational_for(ce, justice):
+            return build_relational(encode(g, collapsed=ce), justice, clock)
+        strategy = "linear"
+    return build_model(encode(g), justice, clock, strategy)
 
 
 def _assignment(enc: Encoding) -> dict[str, bool]:
     """Return the initial state as a full assignment of the state bits."""
-    bdd = enc.bdd
-    u = enc.initial
-    out: dict[str, bool] = {}
-    for b in enc.state_bits:
-        low = bdd.let({b: False}, u)
-        if low != bdd.false:
-            out[b], u = False, low
-        else:
-            out[b], u = True, bdd.let({b: True}, u)
-    return out
+    return pick(enc, enc.initial)

@@ -139,7 +139,7 @@ class Evolution:
     iterations: int
 
 
-# "collapsed": one closed-form event for the GRAFCETs of grafcet.collapse (every plan), else
+# "collapsed": the relational model (relational.py) where grafcet.collapse applies (every plan), else
 # "linear"; "linear"/"squaring": the iterated micro-step (any GRAFCET).
 STRATEGIES = ("collapsed", "linear", "squaring")
 

@@ -9,13 +9,12 @@ relation ``∧_v (v' ↔ F*_v)`` with early quantification (Burch, Clarke, Long,
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 from ..base import Justice
-from .bdd import Node, and_exists
+from .bdd import Manager, Node, and_exists
 from .clock import Clock
-from .collapsed import collapsed_function
 from .encoding import Encoding
 from .event import Evolution, Vector, event_function
 
@@ -85,15 +84,8 @@ class SymbolicModel:
     def reachable(self) -> Node:
         """Return the reachable states (least fixpoint of the image from the initial state)."""
         if self.reach is None:
-            R = frontier = self.enc.initial
-            n = 0
-            while frontier != self.bdd.false:
-                self.clock.tick()
-                new = self.image(frontier)
-                frontier = new & ~R
-                R |= new
-                n += 1
-            self.reach, self.reach_steps = R, n
+            self.reach, rings = forward_rings(self.bdd, self.enc.initial, self.image, self.clock)
+            self.reach_steps = len(rings)
         return self.reach
 
     def count(self, S: Node) -> int:
@@ -101,14 +93,26 @@ class SymbolicModel:
         return int(self.bdd.count(S, nvars=len(self.enc.state_bits)))
 
 
+def forward_rings(
+    bdd: Manager, initial: Node, image: Callable[[Node], Node], clock: Clock
+) -> tuple[Node, list[Node]]:
+    """Return the reachable states and their breadth-first rings (ring 0: ``initial``)."""
+    R = frontier = initial
+    rings = [R]
+    while True:
+        clock.tick()
+        frontier = image(frontier) & ~R
+        if frontier == bdd.false:
+            return R, rings
+        R |= frontier
+        rings.append(frontier)
+
+
 def build_model(
-    enc: Encoding, justice: Sequence[Justice], clock: Clock, strategy: str = "collapsed"
+    enc: Encoding, justice: Sequence[Justice], clock: Clock, strategy: str = "linear"
 ) -> SymbolicModel:
-    """Return the symbolic model of ``enc`` under the justice constraints (spec §5)."""
-    if enc.collapsed is not None:
-        F, evo = collapsed_function(enc, enc.collapsed, clock)
-    else:
-        F, evo = event_function(enc, clock, "linear" if strategy == "collapsed" else strategy)
+    """Return the symbolic model of ``enc`` (one bit per step) under the justice constraints."""
+    F, evo = event_function(enc, clock, strategy)
     js: list[Node] = []
     for j in justice:
         # J_k(s, i) = ¬X_s ∨ input; vacuously true in an error sink (no further events)

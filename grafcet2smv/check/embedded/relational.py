@@ -34,10 +34,21 @@ from .bdd import Node, and_exists
 from .clock import Clock
 from .encoding import Encoding
 from .event import Evolution
+from .model import forward_rings
 
 
 class NotRelational(ValueError):
     """The justice constraints do not follow the collapsed class (use the event function)."""
+
+
+def relational_for(ce: Collapsed, justice: Sequence[Justice]) -> bool:
+    """Return True if every justice constraint reads the input of its step's exit (then it is
+    the state constraint of grafcet.collapse and the relational model applies)."""
+    for j in justice:
+        out = ce.out_of(j.step)
+        if out is None or ce.rules[out].input != j.input:
+            return False
+    return True
 
 
 @dataclass
@@ -112,18 +123,10 @@ class RelationalModel:
     def reachable(self) -> Node:
         """Return the reachable states (least fixpoint of the image from the initial state)."""
         if self.reach is None:
-            R = frontier = self.enc.initial
-            self.layers = [R]
-            n = 0
-            while frontier != self.bdd.false:
-                self.clock.tick()
-                new = self.image(frontier)
-                frontier = new & ~R
-                R |= new
-                n += 1
-                if frontier != self.bdd.false:
-                    self.layers.append(frontier)
-            self.reach, self.reach_steps = R, n
+            self.reach, self.layers = forward_rings(
+                self.bdd, self.enc.initial, self.image, self.clock
+            )
+            self.reach_steps = len(self.layers)
         return self.reach
 
     @property
@@ -243,14 +246,13 @@ def _eq(enc: Encoding, bits: tuple[str, ...], k: int, primed: bool) -> Node:
 def build_relational(enc: Encoding, justice: Sequence[Justice], clock: Clock) -> RelationalModel:
     """Return the relational model of ``enc`` (positional, collapsed) under ``justice``."""
     ce = enc.collapsed
-    if ce is None:
-        raise NotRelational("the encoding is not positional")
+    if ce is None or not relational_for(ce, justice):
+        raise NotRelational("the encoding is not positional, or a justice reads another input")
     bdd = enc.bdd
     js: list[Node] = []
     for j in justice:
         out = ce.out_of(j.step)
-        if out is None or ce.rules[out].input != j.input:
-            raise NotRelational(f"justice on {j.step} does not read its exit's input")
+        assert out is not None
         rest = bdd.true
         for v in ce.rules[out].waits:
             rest &= enc.var(enc.bools[v])
