@@ -23,6 +23,7 @@ from grafcet2smv.grafcet.semantics import (
     fire,
     has_event_actions,
     initial_situation,
+    no_event,
     settle,
     successor,
     uses_edges,
@@ -70,7 +71,7 @@ def _problems(
             if decl.is_bool:
                 v: object = evaluate(a.value, env, sit.active, previous)  # type: ignore[arg-type]
             else:
-                v = eval_int(a.value, env)  # type: ignore[arg-type]
+                v = eval_int(a.value, env, previous)  # type: ignore[arg-type]
                 rng = decl.type
                 assert not isinstance(rng, str)
                 if not rng.lo <= int(v) <= rng.hi:  # type: ignore[call-overload]
@@ -80,15 +81,17 @@ def _problems(
 
 
 def explore(g: Grafcet) -> Explicit:
-    """Return the analyses of ``g`` by explicit enumeration (inputs: every vector)."""
+    """Return the analyses of ``g`` by explicit enumeration (inputs: every vector, integer
+    inputs every value of their range)."""
     names = [v.name for v in g.inputs]
-    vectors = [
-        dict(zip(names, bits, strict=True))
-        for bits in itertools.product((False, True), repeat=len(names))
+    domains = [
+        (False, True) if isinstance(v.type, str) else tuple(range(v.type.lo, v.type.hi + 1))
+        for v in g.inputs
     ]
+    vectors = [dict(zip(names, vals, strict=True)) for vals in itertools.product(*domains)]
     edges = uses_edges(g)
     events = has_event_actions(g)
-    start = State(initial_situation(g), None, tuple((n, False) for n in names) if edges else ())
+    start = State(initial_situation(g), None, tuple(sorted(no_event(g).items())) if edges else ())
     seen = {start}
     todo = [start]
     succ: dict[State, set[State]] = {}

@@ -10,6 +10,7 @@ from hypothesis import HealthCheck, given, settings
 
 from grafcet2smv.check.explain import replay_problems
 from grafcet2smv.check.verdict import Status
+from grafcet2smv.grafcet.expr import Cmp, IntConst, IntVar
 from grafcet2smv.grafcet.model import (
     Grafcet,
     IntRange,
@@ -23,6 +24,7 @@ from grafcet2smv.grafcet.parse import parse_expr
 from grafcet2smv.grafcet.semantics import event
 from grafcet2smv.verify.bare import analyse
 from tests.check.hier_random import hierarchical
+from tests.check.int_random import edge_chain, with_int_inputs
 from tests.verify.bare_explicit import explore
 
 
@@ -231,10 +233,31 @@ def test_a_timeout_decides_nothing_as_holds() -> None:
     assert not a.reachable_steps and not a.fired and a.unstable is Status.TIMEOUT
 
 
-def test_an_integer_input_is_unsupported() -> None:
-    g = model(["1", "2"], [("t1", "1", "2", "1")], (VarDecl("k", VarKind.INPUT, IntRange(0, 3)),))
+def test_an_integer_input_and_its_previous_value_decide_the_steps() -> None:
+    # 1 -[↑(x > 4)]-> 2 -[x < 3]-> 3 -[↑(x > 4)]-> 4: step 4 needs x to leave 4 and come back
+    a = analyse(edge_chain())
+    assert a.complete, a.message
+    assert a.reachable_steps == {"1", "2", "3", "4"}
+    assert ("2", "3") not in {tuple(sorted(p)) for p in a.concurrent_pairs}
+    for r in a.results:
+        if r.trace is not None:
+            assert not replay_problems(r.trace, edge_chain()), r.property
+
+
+def test_an_integer_input_compared_with_a_constant_out_of_its_range_never_fires() -> None:
+    k = IntVar("k")
+    g = Grafcet(
+        "g",
+        (Step("1", True), Step("2"), Step("3")),
+        (
+            Transition("t1", ("1",), ("2",), Cmp("=", k, IntConst(3))),
+            Transition("t2", ("2",), ("3",), Cmp(">", k, IntConst(3))),
+        ),
+        (VarDecl("k", VarKind.INPUT, IntRange(0, 3)),),
+    )
     a = analyse(g)
-    assert not a.complete and all(r.status is Status.UNSUPPORTED for r in a.results)
+    assert a.complete, a.message
+    assert a.reachable_steps == {"1", "2"} and a.never_fired == {"t2"}
 
 
 def test_a_witness_through_a_delay_input_is_marked() -> None:
@@ -348,6 +371,14 @@ def test_random_grafcets_match_the_explicit_exploration(seed: int) -> None:
 def test_random_grafcets_with_event_actions_match_the_explicit_exploration(seed: int) -> None:
     g = random_event_grafcet(random.Random(seed))
     assert any(a.when == "event" for a in g.stored_actions)
+    assert_matches_explicit(g)
+
+
+@settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(with_int_inputs())
+def test_random_grafcets_with_integer_inputs_match_the_explicit_exploration(g: Grafcet) -> None:
+    # an integer input, its previous value (edges of comparisons, Prev in action values), a
+    # Boolean input with edges, and integer stored actions on activation, deactivation, events
     assert_matches_explicit(g)
 
 

@@ -46,7 +46,7 @@ from ...grafcet.model import Grafcet
 from ..verdict import Trace, TraceState
 from .bdd import Manager, Node, and_exists, count_states
 from .clock import Clock
-from .encoding import ERR_CONFLICT, ERR_RANGE, ERR_UNSTABLE, Encoding, EncodingError, encode
+from .encoding import ERR_CONFLICT, ERR_RANGE, ERR_UNSTABLE, Encoding, encode
 from .event import MicroStep, micro_step
 
 State = dict[str, bool]
@@ -81,6 +81,7 @@ class BareFacts:
     first: bool = False  # stored actions on events: points carry the FIRST bit
     _steps_only: Node | None = field(default=None, repr=False)
     _sched: list[tuple[Node, set[str]]] | None = field(default=None, repr=False)
+    _in_range: Node | None = field(default=None, repr=False)
 
     @property
     def bdd(self) -> Manager:
@@ -95,6 +96,22 @@ class BareFacts:
         """Return the bits of a point: the state bits, the inputs, and FIRST where it exists."""
         enc = self.enc
         return (*enc.state_bits, *enc.input_bits, *((FIRST,) if self.first else ()))
+
+    @property
+    def inputs_in_range(self) -> Node:
+        """Return the input vectors whose integer codes are in range (one code per value)."""
+        if self._in_range is None:
+            bdd, enc = self.bdd, self.enc
+            u = bdd.true
+            for lo, hi, bits in enc.int_inputs.values():
+                u &= _codes_upto(bdd, bits, hi - lo)
+            self._in_range = u
+        return self._in_range
+
+    @property
+    def prev_to_input(self) -> dict[str, str]:
+        """Return each previous-input bit's input bit (Boolean inputs and integer codes)."""
+        return prev_input_bits(self.enc)
 
     @property
     def go(self) -> Node:
@@ -206,7 +223,7 @@ class BareFacts:
         bdd, enc = self.bdd, self.enc
         if self.first:
             return self._dead_after_events()
-        free = [*enc.input_bits, *enc.prevs.values()]
+        free = [*enc.input_bits, *self.prev_to_input]
         some = bdd.exist(free, self.micro.fires) if free else self.micro.fires
         return self.stable & ~some
 
@@ -219,7 +236,7 @@ class BareFacts:
         renaming the previous inputs to the inputs of the ended point)."""
         bdd, enc, m = self.bdd, self.enc, self.micro
         P, go, ended = self.points, self.go, self.ended
-        prev_to_input = {p: enc.inputs[n] for n, p in enc.prevs.items()}
+        prev_to_input = self.prev_to_input
         L = frontier = P & self.moves
         while frontier != bdd.false:
             self.clock.tick()
@@ -241,10 +258,10 @@ class BareFacts:
 
     def as_points(self, states: Node) -> Node:
         """Return the ended points whose stable state (inputs as previous ones) is in ``states``."""
-        enc = self.enc
-        if not enc.prevs:
+        p2i = self.prev_to_input
+        if not p2i:
             return self.ended & states
-        renamed = self.bdd.let({p: enc.inputs[n] for n, p in enc.prevs.items()}, states)
+        renamed = self.bdd.let(p2i, states)
         return self.ended & renamed
 
     def trace_to_stable(self, states: Node, kind: str = "witness") -> Trace | None:
@@ -278,8 +295,9 @@ class BareFacts:
             before = self.rings[j - 1] & self.go & image_is & bdd.cube(fixed)
             by_event = before == bdd.false
             if by_event:
-                same = {b: point[b] for b in enc.state_bits if b not in enc.prevs.values()}
-                same.update({enc.inputs[n]: point[p] for n, p in enc.prevs.items()})
+                p2i = self.prev_to_input
+                same = {b: point[b] for b in enc.state_bits if b not in p2i}
+                same.update({i: point[p] for p, i in p2i.items()})
                 before = self.rings[j - 1] & ~f.fires & bdd.cube(same)
             back[-1] = (point, by_event)
             point = pick_bits(bdd, before, bits)
@@ -292,7 +310,7 @@ class BareFacts:
                 prev = back[k - 1][0]
                 ins = {b: prev[b] for b in enc.input_bits}
                 st = {b: prev[b] for b in enc.state_bits}
-                st.update({p: prev[enc.inputs[n]] for n, p in enc.prevs.items()})
+                st.update({p: prev[i] for p, i in self.prev_to_input.items()})
                 states.append(self._decode(st, ins))
                 micro_index = 0
             elif k:
@@ -329,10 +347,25 @@ class BareFacts:
             seen.add(key)
         if kind is None:
             st = {b: cur[b] for b in enc.state_bits}
-            st.update({p: ins[enc.inputs[n]] for n, p in enc.prevs.items()})
+            st.update({p: ins[i] for p, i in self.prev_to_input.items()})
             return self._decode(st, ins)
-        inputs = tuple((n, bool(ins[b])) for n, b in enc.inputs.items())
-        return TraceState(start.active, start.values, kind, inputs)
+        return TraceState(start.active, start.values, kind, self._decode(cur, ins).inputs)
+
+
+def prev_input_bits(enc: Encoding) -> dict[str, str]:
+    """Return each previous-input bit of ``enc`` with the input bit it takes at an event."""
+    out = {p: enc.inputs[n] for n, p in enc.prevs.items()}
+    for n, (_, _, bits) in enc.int_prevs.items():
+        out.update(zip(bits, enc.int_inputs[n][2], strict=True))
+    return out
+
+
+def _codes_upto(bdd: Manager, bits: tuple[str, ...], top: int) -> Node:
+    """Return the binary codes (LSB first) of 0..top over ``bits``."""
+    u = bdd.false
+    for code in range(top + 1):
+        u |= bdd.cube({b: bool((code >> j) & 1) for j, b in enumerate(bits)})
+    return u
 
 
 def _schedule(f: BareFacts) -> list[tuple[Node, set[str]]]:
@@ -366,10 +399,11 @@ def _micro_image(f: BareFacts, P: Node) -> Node:
 def _event_image(f: BareFacts, E: Node) -> Node:
     """Return the points of the next event after the ended points ``E`` (any inputs)."""
     bdd, enc = f.bdd, f.enc
-    if enc.prevs:
-        E = bdd.exist(list(enc.prevs.values()), E)
-        E = bdd.let({enc.inputs[n]: p for n, p in enc.prevs.items()}, E)
-    E = bdd.exist(list(enc.input_bits), E) if enc.input_bits else E
+    p2i = f.prev_to_input
+    if p2i:
+        E = bdd.exist(list(p2i), E)
+        E = bdd.let({i: p for p, i in p2i.items()}, E)
+    E = bdd.exist(list(enc.input_bits), E) & f.inputs_in_range if enc.input_bits else E
     return bdd.exist([FIRST], E) & bdd.var(FIRST) if f.first else E
 
 
@@ -437,12 +471,6 @@ def build_facts(g: Grafcet, clock: Clock) -> BareFacts:
     """Return the points and stable states of ``g`` (EncodingError: not representable)."""
     first = relation.derive(g).first
     enc = encode(g)
-    if enc.int_inputs:
-        # the points rename input bits to previous-input bits, Boolean ones only so far
-        name = next(iter(enc.int_inputs))
-        raise EncodingError(
-            f"integer input {name!r}: integer inputs are not yet in the bare-GRAFCET analyses"
-        )
     bdd = enc.bdd
     _configure(bdd, reordering=True)  # "something fires" is large in the encoding's order
     try:
@@ -460,7 +488,7 @@ def build_facts(g: Grafcet, clock: Clock) -> BareFacts:
         primed[FIRST] = FIRST + "'"
     facts = BareFacts(g, enc, micro, clock, [], bdd.false, bdd.false, primed, moves.fires, first)
     go, quiet = facts.go, ~micro.fires
-    Z = frontier = enc.initial & bdd.var(FIRST) if first else enc.initial
+    Z = frontier = enc.initial & facts.inputs_in_range & (bdd.var(FIRST) if first else bdd.true)
     rings = [Z]
     sifted = max(len(bdd), SIFT_FLOOR)
     while True:
@@ -478,9 +506,10 @@ def build_facts(g: Grafcet, clock: Clock) -> BareFacts:
             sifted = max(len(bdd), SIFT_FLOOR)
     facts.rings, facts.points = rings, Z
     ended = Z & quiet
-    if enc.prevs:
-        ended = bdd.exist(list(enc.prevs.values()), ended)
-        ended = bdd.let({enc.inputs[n]: p for n, p in enc.prevs.items()}, ended)
+    p2i = facts.prev_to_input
+    if p2i:
+        ended = bdd.exist(list(p2i), ended)
+        ended = bdd.let({i: p for p, i in p2i.items()}, ended)
     free = [*enc.input_bits, *((FIRST,) if first else ())]
     stable = enc.initial | (bdd.exist(free, ended) if free else ended)
     facts.stable = stable
