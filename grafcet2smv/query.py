@@ -83,6 +83,14 @@ def needs_fairness(f: s.Formula) -> bool:
     return any(isinstance(g, s.AF | s.AU | s.EG) for g in s.subformulas(f))
 
 
+def state_refusal(g: Grafcet, f: s.Formula) -> str:
+    """Return why the atoms of ``f`` have no value on a state ("" if they have): an output
+    whose assignment condition reads inputs (grafcet.outputs)."""
+    from .grafcet.outputs import refusal
+
+    return refusal(g, (x.expr for x in s.subformulas(f) if isinstance(x, s.Pred)))
+
+
 # ---------------------------------------------------------------- identifiers of the exports
 
 STABLE_MARK = "aux_stable"  # SMV export: TRUE in the states of the Kripke structure (spec §3)

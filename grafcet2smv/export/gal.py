@@ -42,7 +42,15 @@ from ..grafcet.expr import (
 )
 from ..grafcet.model import Grafcet, VarKind
 from ..grafcet.semantics import CONFLICT
-from ..query import ERROR_CODE, EVENT_TRANSITION, Query, Target, justice_for, needs_fairness
+from ..query import (
+    ERROR_CODE,
+    EVENT_TRANSITION,
+    Query,
+    Target,
+    justice_for,
+    needs_fairness,
+    state_refusal,
+)
 from .base import COMPACT_REFUSAL, ENCODINGS, Element, Export, ExportedProperty
 from .encoding import (
     Analysis,
@@ -550,7 +558,10 @@ def export_gal(
         name = n.prop[q.id]
         inv, reach = invariant_body(q.formula), reachable_body(q.formula)
         why = comment(f"{q.id}: {q.text}")
-        if inv is not None or reach is not None:
+        unvalued = state_refusal(g, q.formula)
+        if unvalued:
+            refused.append(ExportedProperty(q.id, name, "", "ctl", "", unvalued))
+        elif inv is not None or reach is not None:
             if inv is not None:
                 kind, text = "invariant", prop_expr(s.Implies(s.Flag("stable"), inv), g, n, an)
             else:

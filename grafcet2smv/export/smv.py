@@ -39,7 +39,8 @@ from ..grafcet.expr import (
     Var,
 )
 from ..grafcet.model import Grafcet, VarKind
-from ..query import ERROR_CODE, STABLE_MARK, Query, Target, justice_for
+from ..grafcet.outputs import input_outputs
+from ..query import ERROR_CODE, STABLE_MARK, Query, Target, justice_for, state_refusal
 from .base import COMPACT_REFUSAL, ENCODINGS, Element, Export, ExportedProperty
 from .encoding import (
     Analysis,
@@ -345,7 +346,10 @@ def _model(
         )
     )
     defines.append(("aux_event", "(aux_stable & !aux_error)", "the next step is an external event"))
+    dependent = input_outputs(g)  # no value on a state: not defined (grafcet.outputs)
     for o in g.outputs:
+        if o.name in dependent:
+            continue
         parts = [
             n.step[st] if c == Const(True) else f"({n.step[st]} & {ex(c)})"
             for st, c in output_definition(g, o.name)
@@ -526,8 +530,13 @@ def export_smv(
             why = f"commands-finish: infinitely often, step {j.step} inactive or {j.input} (events)"
             fair.append((f"{err}(aux_ev & (!{n.step[j.step]} | {n.input[j.input]}))", comment(why)))
     props: list[ExportedProperty] = []
+    refused: list[ExportedProperty] = []
     specs: list[tuple[str, str, str, str]] = []
     for q in queries:
+        why = state_refusal(g, q.formula)
+        if why:
+            refused.append(ExportedProperty(q.id, n.prop[q.id], "", "CTLSPEC", "", why))
+            continue
         body = invariant_body(q.formula)
         if body is not None:
             kind, text = "INVARSPEC", smv_ctl(s.Implies(s.Flag("stable"), body), g, n)
@@ -547,4 +556,4 @@ def export_smv(
         first=rel.first,
     )
     text = render("smv/model.smv.j2", context, templates)
-    return Export(text, {}, dict(n.namer.backmap), tuple(props))
+    return Export(text, {}, dict(n.namer.backmap), tuple(props + refused))

@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 from . import hierarchy
 from .expr import TRUE, Value, edge_inputs, eval_int, evaluate
 from .model import ForcingOrder, Grafcet, StoredAction
+from .outputs import input_outputs
 
 CONFLICT = "conflict"
 UNSTABLE = "unstable"
@@ -281,11 +282,24 @@ def event(
         trail.append(current)
 
 
-def outputs(g: Grafcet, sit: Situation) -> dict[str, bool]:
-    """Return the values of the outputs in a stable situation (continuous actions)."""
-    out = {v.name: False for v in g.outputs}
-    env = sit.env
+def outputs(
+    g: Grafcet, sit: Situation, inputs: Mapping[str, Value] | None = None
+) -> dict[str, bool]:
+    """Return the values of the outputs in a stable situation (continuous actions).
+
+    An output whose assignment condition reads inputs follows the current event's
+    ``inputs`` (IEC 60848): without them it has no value and is left out (it is not an
+    atom of a state, grafcet.outputs), never computed as if the inputs were false.
+    """
+    dependent = input_outputs(g)
+    if inputs is None:
+        env, skip = sit.env, set(dependent)
+    else:
+        env, skip = {**sit.env, **inputs}, set()
+    out = {v.name: False for v in g.outputs if v.name not in skip}
     for a in g.continuous_actions:
+        if a.output in skip:
+            continue
         if a.step in sit.active and evaluate(a.condition, env, sit.active):
             out[a.output] = True
     return out
@@ -301,7 +315,8 @@ class State:
 
 
 def atoms(g: Grafcet, state: State) -> dict[str, Value]:
-    """Return the atomic propositions of a state: X_s, internals, outputs, error flags."""
+    """Return the atomic propositions of a state: X_s, internals, outputs, error flags (an
+    output whose condition reads inputs is no atom: ``outputs``)."""
     sit = state.situation
     vals: dict[str, Value] = {f"X{s.name}": s.name in sit.active for s in g.steps}
     vals.update(sit.env)

@@ -184,7 +184,20 @@ def validate(g: Grafcet) -> list[Problem]:
                         f"continuous actions write Boolean outputs; {a.output!r} is not one",
                     )
                 )
-            _check_expr(g, a.condition, where, {VarKind.INTERNAL}, problems)
+            # an assignment condition may read inputs (IEC 60848: the output follows its
+            # condition); readers of such an output are refused where a backend cannot give
+            # its value (grafcet.outputs); no edge: an output is no event (AGRAFE
+            # ContinuousActionCondType)
+            _check_expr(g, a.condition, where, {VarKind.INPUT, VarKind.INTERNAL}, problems)
+            if edge_inputs(a.condition):
+                problems.append(
+                    Problem(
+                        "continuous-edge",
+                        where,
+                        "an assignment condition of a continuous action reads no edge or prev"
+                        " (an edge is an event; actions on events are stored actions)",
+                    )
+                )
         elif isinstance(a, StoredAction):
             decl = g.variable_by_name.get(a.variable)
             if decl is None or decl.kind != VarKind.INTERNAL:

@@ -401,7 +401,7 @@ def test_event_stored_action_needs_an_edge() -> None:
     refused(document(decls, partial(body)), "StoredActionCondType")
 
 
-def test_an_assignation_condition_on_an_input_is_refused_at_the_action() -> None:
+def test_an_assignation_condition_on_an_input_is_kept_with_its_location() -> None:
     decls = decl("o", "output") + decl("a")
     body = chain(true(), true())
     body += (
@@ -413,9 +413,28 @@ def test_an_assignation_condition_on_an_input_is_refused_at_the_action() -> None
         f'    <actionLinks step="{p(0, "steps", 1)}" actionType="{p(0, "actionTypes", 0)}"/>\n'
     )
     text = document(decls, partial(body))
-    err = refused(text, "input 'a' cannot be read here")
+    imported = load(text)
+    (a,) = imported.grafcet.continuous_actions
+    assert a == ContinuousAction("G1_S2", "o", Var("a"), "ContinuousAction 3")
+    assert imported.grafcet.variable_by_name["a"].kind == VarKind.INPUT
+    loc = imported.locate("action 0 of step G1_S2")
     line = next(i for i, t in enumerate(text.splitlines(), 1) if 'id="3"' in t)
-    assert err.path == "//@partialGrafcets.0/@actionTypes.0" and (err.line, err.column) == (line, 5)
+    assert loc is not None and loc.path == "//@partialGrafcets.0/@actionTypes.0"
+    assert (loc.line, loc.column) == (line, 5)
+
+
+def test_a_transition_reading_an_output_that_follows_an_input_is_refused() -> None:
+    decls = decl("o", "output") + decl("a")
+    body = chain(true(), var(0))  # the second transition reads o
+    body += (
+        '    <actionTypes xsi:type="grafcet:ContinuousAction" id="3"'
+        ' continuousActionType="assignationCondition">'
+        + var(0, "variable")
+        + var(1)
+        + "</actionTypes>\n"
+        f'    <actionLinks step="{p(0, "steps", 1)}" actionType="{p(0, "actionTypes", 0)}"/>\n'
+    )
+    refused(document(decls, partial(body)), "output 'o' cannot be read here")
 
 
 def test_top_level_steps_unnamed_and_nested_partials() -> None:

@@ -46,10 +46,6 @@ RANGES = {
 
 # refused: (XMI path of the element, what the error says)
 REFUSED = {
-    "productionSystem__grafcet.productionSystem.v3__productionSystem": (
-        "//@partialGrafcets.5/@actionTypes.12",
-        "input 'iPAtConv6Exit' cannot be read here",
-    ),
     "qualityControlPlantSchumacher__plant": (
         "//@partialGrafcets.2/@actionTypes.0",
         "the ContinuousAction writes internal 'Station1_fertig'",

@@ -17,6 +17,7 @@ from ..base import (
     Target,
     justice_for,
 )
+from ...query import state_refusal
 from ..verdict import Result, Status, Trace
 from .bdd import BACKEND
 from .clock import Clock, Timeout
@@ -81,6 +82,25 @@ class EmbeddedChecker:
 
         ``on_result`` is called with each result as soon as it is decided (progress)."""
         clock = Clock(timeout)
+        refused = [state_refusal(target.grafcet, q.formula) for q in queries]
+        if any(refused):  # atoms without a value on a state: answered UNSUPPORTED, unbuilt
+            done = {
+                i: self._result(q, Status.UNSUPPORTED, assumption, clock, message=why)
+                for i, (q, why) in enumerate(zip(queries, refused, strict=True))
+                if why
+            }
+            if on_result is not None:
+                for r in done.values():
+                    on_result(r)
+            asked = [q for i, q in enumerate(queries) if i not in done]
+            rest = iter(
+                self.check(
+                    target, asked, assumption=assumption, timeout=timeout, on_result=on_result
+                )
+                if asked
+                else []
+            )
+            return [done[i] if i in done else next(rest) for i in range(len(queries))]
         justice = justice_for(target, assumption)
         results: list[Result] = []
         model: SymbolicModel | RelationalModel | None = None

@@ -39,6 +39,7 @@ from ...grafcet.expr import (
     variables,
 )
 from ...grafcet.model import Grafcet, VarKind
+from ...grafcet.outputs import input_outputs, reason
 from ...grafcet.semantics import CONFLICT, RANGE, UNSTABLE, edge_reads
 from ..verdict import TraceState
 from .bdd import Manager, Node, new_manager
@@ -113,10 +114,13 @@ class Encoding:
 
     @cached_property
     def outputs(self) -> dict[str, Node]:
-        """Return each output as a function of the state (its continuous actions)."""
-        out = {v.name: self.bdd.false for v in self.grafcet.outputs}
+        """Return each output as a function of the state (its continuous actions); one whose
+        condition reads inputs has none (grafcet.outputs) and is left out."""
+        dependent = input_outputs(self.grafcet)
+        out = {v.name: self.bdd.false for v in self.grafcet.outputs if v.name not in dependent}
         for a in self.grafcet.continuous_actions:
-            out[a.output] = out[a.output] | (self.active(a.step) & self.bool_of(a.condition))
+            if a.output in out:
+                out[a.output] = out[a.output] | (self.active(a.step) & self.bool_of(a.condition))
         return out
 
     @cached_property
@@ -179,6 +183,9 @@ class Encoding:
                 return self.var(self.bools[e.name])
             if e.name in self.outputs:
                 return self.outputs[e.name]
+            dependent = input_outputs(self.grafcet)
+            if e.name in dependent:
+                raise EncodingError(reason(e.name, dependent[e.name]))
             raise EncodingError(f"{e.name!r} is not a Boolean variable of the model")
         if isinstance(e, Rising | Falling):
             now, before = self.var(self.inputs[e.name]), self.var(self.prevs[e.name])

@@ -6,6 +6,7 @@ import time
 from collections.abc import Sequence
 
 from ...ctl import syntax as s
+from ...query import state_refusal
 from ..base import COMMANDS_FINISH, Availability, Capability, Query, Target, justice_for
 from ..verdict import Result, Status
 from .graph import TooLarge, build_graph
@@ -53,6 +54,26 @@ class ExplicitChecker:
     ) -> list[Result]:
         """Return one Result per query; a model above the limits is UNSUPPORTED, never guessed."""
         t0 = time.monotonic()
+        refused = [state_refusal(target.grafcet, q.formula) for q in queries]
+        if any(refused):  # atoms without a value on a state: answered UNSUPPORTED
+            asked = [q for q, why in zip(queries, refused, strict=True) if not why]
+            rest = iter(
+                self.check(target, asked, assumption=assumption, timeout=timeout) if asked else []
+            )
+            return [
+                Result(
+                    q.id,
+                    q.text or s.to_text(q.formula),
+                    Status.UNSUPPORTED,
+                    NAME,
+                    assumption,
+                    time.monotonic() - t0,
+                    message=why,
+                )
+                if why
+                else next(rest)
+                for q, why in zip(queries, refused, strict=True)
+            ]
         justice = justice_for(target, assumption)
         deadline = t0 + timeout if timeout is not None else None
 
