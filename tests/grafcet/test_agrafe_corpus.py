@@ -13,8 +13,10 @@ import pytest
 
 from grafcet2smv.errors import ModelError
 from grafcet2smv.grafcet.agrafe import UNSUPPORTED, import_agrafe, parse_int_ranges
+from grafcet2smv.grafcet.expr import And, Not, Var
 from grafcet2smv.grafcet.io import grafcet_from_json, grafcet_to_json, load_grafcet
-from grafcet2smv.grafcet.model import VarKind
+from grafcet2smv.grafcet.model import ContinuousAction, VarKind
+from grafcet2smv.grafcet.outputs import input_outputs
 
 CORPUS = Path(__file__).resolve().parents[1] / "data" / "agrafe"
 FILES = sorted(CORPUS.glob("*.grafcet"))
@@ -124,3 +126,24 @@ def test_the_quality_control_plant_memorises_its_stored_outputs() -> None:
     assert g.variable_by_name["Handling1"].kind == VarKind.INTERNAL
     assert g.partial_by_name["G7"].enclosing == "G0_S16" and not g.forcing
     assert any("imported as internal" in n.message for n in imported.notes)
+
+
+def test_production_system_v3_keeps_the_output_that_follows_its_inputs() -> None:
+    """The corpus's one assignation condition on inputs: oPConv6 at step 503 of G5 is
+    ¬(iPAtConv6Exit · iPAtConv6Part), kept as it is and located at its action type."""
+    path = CORPUS / "productionSystem__grafcet.productionSystem.v3__productionSystem.grafcet"
+    imported = import_agrafe(path, parse_int_ranges(RANGES[_stem(path)]), accept=UNSUPPORTED)
+    g = imported.grafcet
+    ((i, a),) = [(i, a) for i, a in enumerate(g.actions) if getattr(a, "output", "") == "oPConv6"]
+    assert a == ContinuousAction(
+        "G5_S503",
+        "oPConv6",
+        Not(And((Var("iPAtConv6Exit"), Var("iPAtConv6Part")))),
+        "ContinuousAction 14",
+    )
+    loc = imported.locate(f"action {i} of step G5_S503")
+    assert loc is not None and loc.path == "//@partialGrafcets.5/@actionTypes.12"
+    text = path.read_text().splitlines()
+    assert 'id="14" continuousActionType="assignationCondition"' in text[loc.line - 1]
+    assert input_outputs(g) == {"oPConv6": ("iPAtConv6Exit", "iPAtConv6Part")}
+    assert g.variable_by_name["oPConv6"].kind == VarKind.OUTPUT

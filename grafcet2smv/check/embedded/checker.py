@@ -8,6 +8,7 @@ from collections.abc import Callable, Sequence
 from ...ctl import syntax as s
 from ...grafcet.collapse import collapsible
 from ...grafcet.model import Grafcet
+from ...query import state_refusal
 from ..base import (
     COMMANDS_FINISH,
     Availability,
@@ -17,7 +18,6 @@ from ..base import (
     Target,
     justice_for,
 )
-from ...query import state_refusal
 from ..verdict import Result, Status, Trace
 from .bdd import BACKEND
 from .clock import Clock, Timeout
