@@ -65,20 +65,22 @@ def _ids(text: str, *, source: str, line: int, column: int) -> tuple[str, ...]:
 
 
 def read_text(path: Path) -> str:
-    """Return a result file's text, bounded and decoded strictly."""
+    """Return a result file's text: a regular file, bounded, decoded strictly."""
+    from ..textfile import decode_utf8, read_bounded
+
     source = str(path)
-    try:
-        with path.open("rb") as f:
-            data = f.read(MAX_RESULT_BYTES + 1)
-    except OSError as e:
-        raise InputError(f"cannot read: {e.strerror}", source=source) from None
-    if len(data) > MAX_RESULT_BYTES:
-        raise InputError(f"larger than {MAX_RESULT_BYTES} bytes", source=source)
-    try:
-        return data.decode("utf-8")
-    except UnicodeDecodeError as e:
-        line = data[: e.start].count(b"\n") + 1
-        raise InputError("not UTF-8 text", source=source, line=line) from None
+
+    def too_big(size: int | None) -> InputError:
+        return InputError(f"larger than {MAX_RESULT_BYTES} bytes", source=source)
+
+    raw = read_bounded(
+        path,
+        MAX_RESULT_BYTES,
+        "result",
+        lambda message: InputError(message, source=source),
+        too_big,
+    )
+    return decode_utf8(raw, source)
 
 
 @dataclass(frozen=True)

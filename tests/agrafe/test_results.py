@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import os
+from pathlib import Path
+
 import pytest
 
 from grafcet2smv.errors import InputError
-from grafcet2smv.verify.agrafe_results import parse_result
+from grafcet2smv.verify.agrafe_results import load_result, parse_result
 
 CONCURRENCY = """Reachability and Concurrency analysis:
 
@@ -156,3 +159,32 @@ def test_a_bad_id_in_a_list_is_located_at_its_column() -> None:
 def test_text_of_no_known_kind_is_refused() -> None:
     with pytest.raises(InputError, match="not an AGRAFE result"):
         parse_result("hello\nworld\n", "x.txt")
+
+
+def test_a_result_file_is_read_bounded_from_regular_files_only(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from grafcet2smv.verify import agrafe_results
+
+    fifo = tmp_path / "r.txt"
+    os.mkfifo(fifo)  # a FIFO without a writer would block an open(): refused, not waited for
+    with pytest.raises(InputError, match="FIFO .*not a regular file"):
+        load_result(fifo)
+    with pytest.raises(InputError, match="is a folder, not a result file"):
+        load_result(tmp_path)
+    with pytest.raises(InputError, match="no such file"):
+        load_result(tmp_path / "missing.txt")
+    big = tmp_path / "big.txt"
+    big.write_text(CONCURRENCY)
+    monkeypatch.setattr(agrafe_results, "MAX_RESULT_BYTES", 100)
+    with pytest.raises(InputError, match="larger than 100 bytes"):
+        load_result(big)
+
+
+def test_a_result_file_that_is_not_utf8_is_located_at_its_byte(tmp_path: Path) -> None:
+    bad = tmp_path / "bad.txt"
+    bad.write_bytes(b"Reachability and Concurrency analysis:\n\nab\xffc\n")
+    with pytest.raises(InputError) as info:
+        load_result(bad)
+    assert "not UTF-8" in info.value.message
+    assert (info.value.line, info.value.column) == (3, 3)
