@@ -19,7 +19,15 @@ from collections.abc import Sequence
 
 from ..check.verdict import Status
 from ..verify.model import PlanReport, exit_code
-from .located import Located, bad_input, located, one_line, status_label
+from .located import (
+    Located,
+    bad_input,
+    count_files,
+    files_noun,
+    located,
+    one_line,
+    status_label,
+)
 from .text import VERDICT
 from .view import View
 
@@ -99,14 +107,14 @@ def job_summary(reports: Sequence[PlanReport], view: View | None = None) -> str:
     out = [
         f"## grafcet2smv verify: {VERDICT[exit_code(list(reports))]}",
         "",
-        f"{len(reports)} plan{'s' if len(reports) != 1 else ''}, {total} properties:"
+        f"{count_files(reports, len(reports))}, {total} properties:"
         f" {counts['holds']} hold, {counts['violated']} violated,"
         f" {counts['other']} inconclusive, skipped or bad input.",
         "",
     ]
     if rows:
         out += [
-            "| plan | properties | hold | violated | inconclusive |",
+            f"| {files_noun(reports)} | properties | hold | violated | inconclusive |",
             "| --- | ---: | ---: | ---: | ---: |",
             *rows,
             "",

@@ -16,7 +16,7 @@ from xml.etree import ElementTree as ET
 from ..check.verdict import Status
 from ..textsafe import xml_chars
 from ..verify.model import PlanReport
-from .located import TOP
+from .located import TOP, model_kind
 from .view import View
 
 
@@ -48,7 +48,7 @@ def render_junit(reports: Sequence[PlanReport], view: View | None = None) -> str
             time=f"{rep.time_s:.6f}",
         )
         props = ET.SubElement(suite, "properties")
-        ET.SubElement(props, "property", name="plan", value=rep.name)
+        ET.SubElement(props, "property", name=model_kind(rep.path).lower(), value=rep.name)
         for o in cases:
             where = o.locations[0] if o.locations else TOP
             case = ET.SubElement(

@@ -26,6 +26,26 @@ def status_label(o: Outcome) -> str:
     return "BAD_INPUT" if bad_input(o) else o.status.value
 
 
+def model_kind(path: str) -> str:
+    """Return what a report's file is, as the reports name it: ``GRAFCET`` or ``plan``."""
+    from ..verify.grafcet_input import is_grafcet_model
+
+    return "GRAFCET" if is_grafcet_model(path) else "plan"
+
+
+def files_noun(reports: Sequence[PlanReport]) -> str:
+    """Return what the reports' files are, singular: plan, GRAFCET model, or file (a mix)."""
+    kinds = {model_kind(r.path) for r in reports}
+    if len(kinds) != 1:
+        return "file"
+    return "plan" if kinds == {"plan"} else "GRAFCET model"
+
+
+def count_files(reports: Sequence[PlanReport], count: int) -> str:
+    """Return ``count`` files of ``reports``' kind: ``2 plans``, ``1 GRAFCET model``."""
+    return f"{count} {files_noun(reports)}{'s' if count != 1 else ''}"
+
+
 def one_line(text: str) -> str:
     """Return ``text`` on one line: its line breaks become spaces."""
     return " ".join(text.split())

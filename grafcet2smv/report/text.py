@@ -12,6 +12,7 @@ from ..check.verdict import Status
 from ..errors import EXIT_BAD_INPUT, EXIT_OK, EXIT_TOOL_ERROR, EXIT_VIOLATED
 from ..textsafe import visible
 from ..verify.model import Finding, Outcome, PlanReport, exit_code
+from .located import count_files, model_kind
 from .view import View
 
 VERDICT = {
@@ -94,12 +95,12 @@ def render_text(reports: Sequence[PlanReport], view: View | None = None) -> str:
     """
     only = (view or View()).only_failures
     out: list[str] = []
-    clean = 0
+    clean: list[PlanReport] = []
     for r in reports:
         if only and not r.warnings and all(o.status == Status.HOLDS for o in r.outcomes):
-            clean += 1
+            clean.append(r)
             continue
-        out.append(f"{r.path}: plan {r.name!r}, {len(r.outcomes)} properties")
+        out.append(f"{r.path}: {model_kind(r.path)} {r.name!r}, {len(r.outcomes)} properties")
         for w in r.warnings:
             out.append(f"  warning: {w}")
         statuses = [o.result.status.value for o in r.outcomes]  # an enum's value is slow to read
@@ -139,7 +140,7 @@ def render_text(reports: Sequence[PlanReport], view: View | None = None) -> str:
         out.append(f"  {r.summary()} ({_time(r.time_s)})")
         out.append("")
     if clean:
-        out.append(f"{clean} plan{'s' if clean > 1 else ''} where every property holds, not shown")
+        out.append(f"{count_files(clean, len(clean))} where every property holds, not shown")
     out.append(VERDICT[exit_code(list(reports))])
     if "".join(out).isprintable():  # then every line is, and ``visible`` keeps each as it is
         return "\n".join(out) + "\n"

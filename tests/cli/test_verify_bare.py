@@ -102,6 +102,29 @@ def test_junit_github_and_gitlab(models, capsys) -> None:
     assert code == 1 and any(i["check_name"] == "transition-can-fire" for i in issues)
 
 
+def test_the_reports_call_a_grafcet_model_a_grafcet(models, capsys, monkeypatch) -> None:
+    name = json.loads((models / "findings.grafcet.json").read_text())["name"]
+    _, out, _ = run(capsys, "findings.grafcet.json")
+    assert out.splitlines()[0].startswith(f"findings.grafcet.json: GRAFCET {name!r}, ")
+    _, out, _ = run(capsys, "findings.grafcet.json", "-f", "junit")
+    (prop,) = ET.fromstring(out).iter("property")
+    assert (prop.get("name"), prop.get("value")) == ("grafcet", name)
+    summary = models / "summary.md"
+    monkeypatch.setenv("GITHUB_STEP_SUMMARY", str(summary))
+    run(capsys, "findings.grafcet.json", "clean.grafcet.json", "-f", "github", "-j", "1")
+    text = summary.read_text()
+    assert "2 GRAFCET models, " in text and "| GRAFCET model | properties |" in text
+    monkeypatch.delenv("GITHUB_STEP_SUMMARY")
+    _, out, _ = run(capsys, "findings.grafcet.json", "clean.grafcet.json", "--only-failures")
+    assert "1 GRAFCET model where every property holds, not shown" in out
+    # a plan beside them: its header says plan, and the counts speak of files
+    shutil.copy(ROOT / "examples" / "package_handover.json", models / "plan.json")
+    _, out, _ = run(capsys, "plan.json", "clean.grafcet.json", "-j", "1")
+    assert "\nplan.json: plan " in "\n" + out and "clean.grafcet.json: GRAFCET " in out
+    _, out, _ = run(capsys, "plan.json", "clean.grafcet.json", "--only-failures", "-j", "1")
+    assert "2 files where every property holds, not shown" in out
+
+
 def test_a_folder_routes_grafcet_models_to_the_analyses(models, capsys) -> None:
     shutil.copy(ROOT / "examples" / "package_handover.json", models / "plan.json")
     code, out, err = run(capsys, str(models), "-f", "json", "-j", "1")
