@@ -9,6 +9,7 @@ others; nothing computes the output as if its inputs were false.
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -174,3 +175,21 @@ def test_random_grafcets_with_conditioned_outputs_agree(data: st.DataObject) -> 
     for backend in ("embedded", "explicit"):
         res = get_checker(backend).check(Target(g), qs, assumption=NO_ASSUMPTION)
         assert all(r.status is Status.UNSUPPORTED and "output 'w'" in r.message for r in res)
+
+
+def test_the_bare_analyses_are_not_held_up_by_such_an_output(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """verify on a GRAFCET model reads steps, transitions and stored actions, no output:
+    every analysis is decided (here t1, t2 cycle on b·c: unstable, the one violation)."""
+    g = model()  # without its integer input x (the bare analyses do not take those yet)
+    g = replace(g, variables=tuple(v for v in g.variables if v.name != "x"))
+    path = tmp_path / "cond.grafcet.json"
+    path.write_text(grafcet_to_json(g))
+    code = main(["verify", str(path), "--no-cache", "-f", "json", "--progress", "off"])
+    data = json.loads(capsys.readouterr().out)
+    (rep,) = data["plans"]
+    verdicts = {p["id"]: p["status"] for p in rep["properties"]}
+    assert code == 1 and verdicts["stable"] == "VIOLATED"
+    assert set(verdicts.values()) <= {"HOLDS", "VIOLATED"}, verdicts
+    assert verdicts["step-reachable[2]"] == "HOLDS"
