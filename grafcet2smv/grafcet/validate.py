@@ -185,17 +185,16 @@ def validate(g: Grafcet) -> list[Problem]:
                     )
                 )
             # an assignment condition may read inputs (IEC 60848: the output follows its
-            # condition); readers of such an output are refused where a backend cannot give
-            # its value (grafcet.outputs); no edge: an output is no event (AGRAFE
-            # ContinuousActionCondType)
+            # condition); a property reading such an output is refused (grafcet.outputs);
+            # no edge: an edge is an event (AGRAFE ContinuousActionCondType)
             _check_expr(g, a.condition, where, {VarKind.INPUT, VarKind.INTERNAL}, problems)
             if edge_inputs(a.condition):
                 problems.append(
                     Problem(
                         "continuous-edge",
                         where,
-                        "an assignment condition of a continuous action reads no edge or prev"
-                        " (an edge is an event; actions on events are stored actions)",
+                        "a continuous action's assignment condition cannot read an edge or"
+                        " prev (an edge is an event; actions on events are stored actions)",
                     )
                 )
         elif isinstance(a, StoredAction):
