@@ -238,9 +238,15 @@ class BareFacts:
         P, go, ended = self.points, self.go, self.ended
         prev_to_input = self.prev_to_input
         L = frontier = P & self.moves
+        # every point that fires is live from the start: a micro-step back can only add a
+        # point that runs an event action and fires nothing, whose successors are ``after``
+        # (so only those of the frontier need composing back)
+        acting = P & go & ~self.moves
+        after = _micro_image(self, acting) if acting != bdd.false else bdd.false
         while frontier != bdd.false:
             self.clock.tick()
-            back = go & bdd.let(m.next, frontier)
+            near = frontier & after
+            back = acting & bdd.let(m.next, near) if near != bdd.false else bdd.false
             at_first = bdd.exist([FIRST], frontier & bdd.var(FIRST))
             if enc.input_bits:
                 at_first = bdd.exist(list(enc.input_bits), at_first)
@@ -368,12 +374,54 @@ def _codes_upto(bdd: Manager, bits: tuple[str, ...], top: int) -> Node:
     return u
 
 
+# a cluster of the micro-step's parts grows up to this many nodes (bench/agrafe_check.py)
+CLUSTER_NODES = 20_000
+
+
+def _owners(f: BareFacts) -> dict[str, int]:
+    """Return, for each bit the micro-step writes, the index of the partial grafcet it belongs
+    to: its step's, or the partial of the first step whose stored action writes it."""
+    g, enc = f.g, f.enc
+    index = {p.name: j for j, p in enumerate(g.partials)}
+    where = g.partial_of
+    owner: dict[str, int] = {}
+    for s, b in enc.steps.items():
+        if s in where:
+            owner[b] = index[where[s]]
+    for a in g.stored_actions:
+        if a.step not in where:
+            continue
+        v = a.variable
+        bits = [enc.bools[v]] if v in enc.bools else list(enc.ints[v][2]) if v in enc.ints else []
+        for b in bits:
+            owner.setdefault(b, index[where[a.step]])
+    return owner
+
+
 def _schedule(f: BareFacts) -> list[tuple[Node, set[str]]]:
-    """Return the parts ``v' ↔ f_v`` of the micro-step with the bits to quantify after each."""
+    """Return the clusters of the parts ``v' ↔ f_v`` of the micro-step, with the bits to
+    quantify after each.
+
+    The parts are taken partial grafcet by partial grafcet (a partial's steps and the
+    variables its actions write: their next values read mostly its own bits and inputs), and
+    consecutive parts are conjoined while the cluster stays under ``CLUSTER_NODES``: a point
+    set meets a few clusters instead of one part per bit."""
     if f._sched is None:
         bdd, enc, m = f.bdd, f.enc, f.micro
-        keys = list(m.next)
-        parts = [bdd.apply("<->", enc.var(f.primed[b]), m.next[b]) for b in keys]
+        owner = _owners(f)
+        keys = sorted(m.next, key=lambda b: owner.get(b, len(owner) + 1))  # stable: by partial
+        parts: list[Node] = []
+        group: list[int | None] = []
+        for b in keys:
+            t = bdd.apply("<->", enc.var(f.primed[b]), m.next[b])
+            here = owner.get(b)
+            if parts and group[-1] == here:
+                both = parts[-1] & t
+                if len(both) <= CLUSTER_NODES:
+                    parts[-1] = both
+                    continue
+            parts.append(t)
+            group.append(here)
         last: dict[str, int] = {}
         for j, t in enumerate(parts):
             for v in bdd.support(t):
