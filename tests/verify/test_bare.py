@@ -386,3 +386,19 @@ def test_random_grafcets_with_integer_inputs_match_the_explicit_exploration(g: G
 @given(hierarchical())
 def test_random_hierarchical_grafcets_match_the_explicit_exploration(g: Grafcet) -> None:
     assert_matches_explicit(g)
+
+
+def test_the_codes_of_an_integer_input_are_exactly_its_range() -> None:
+    from grafcet2smv.check.embedded.bare import _codes_upto
+    from grafcet2smv.check.embedded.bdd import new_manager
+
+    bdd = new_manager()
+    bits = tuple(f"b{j}" for j in range(5))
+    bdd.declare(*bits)
+    for top in range(32):
+        u = _codes_upto(bdd, bits, top)
+        codes = {
+            sum(1 << j for j, b in enumerate(bits) if a[b])
+            for a in bdd.pick_iter(u, care_vars=set(bits))
+        }
+        assert codes == set(range(top + 1)), top

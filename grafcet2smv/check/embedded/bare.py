@@ -367,11 +367,12 @@ def prev_input_bits(enc: Encoding) -> dict[str, str]:
 
 
 def _codes_upto(bdd: Manager, bits: tuple[str, ...], top: int) -> Node:
-    """Return the binary codes (LSB first) of 0..top over ``bits``."""
-    u = bdd.false
-    for code in range(top + 1):
-        u |= bdd.cube({b: bool((code >> j) & 1) for j, b in enumerate(bits)})
-    return u
+    """Return the binary codes (LSB first) of 0..top over ``bits`` (one node per bit)."""
+    le = bdd.true  # the code's bits below j are at most top's bits below j
+    for j, b in enumerate(bits):
+        x = bdd.var(b)
+        le = (~x | le) if (top >> j) & 1 else (~x & le)
+    return le
 
 
 # a cluster of the micro-step's parts grows up to this many nodes (bench/agrafe_check.py)
