@@ -56,7 +56,11 @@ FIRST = "F.first"  # a point bit: this point is the first micro-step of its exte
 def pick_bits(bdd: Manager, u: Node, bits: Iterable[str]) -> State:
     """Return an assignment of ``bits`` inside the non-empty ``u``: each false where it can be."""
     out: State = {}
+    free = set(bits) - set(bdd.support(u))
     for b in bits:
+        if b in free:  # u does not read it: false works
+            out[b] = False
+            continue
         low = bdd.let({b: False}, u)
         if low != bdd.false:
             out[b], u = False, low
@@ -297,8 +301,14 @@ class BareFacts:
         for j in range(hit, 0, -1):
             self.clock.tick()
             fixed = {b: v for b, v in point.items() if b not in f.next}
-            image_is = bdd.let(f.next, bdd.cube({b: point[b] for b in keys}))
-            before = self.rings[j - 1] & self.go & image_is & bdd.cube(fixed)
+            # the points of the ring before, with the same inputs, whose micro-step leads here
+            before = self.rings[j - 1] & bdd.cube(fixed)
+            if before != bdd.false:
+                before &= self.go
+            for b in keys:
+                if before == bdd.false:
+                    break
+                before &= f.next[b] if point[b] else ~f.next[b]
             by_event = before == bdd.false
             if by_event:
                 p2i = self.prev_to_input
@@ -337,14 +347,15 @@ class BareFacts:
         kind: str | None = None
         while True:
             self.clock.tick()
-            if bdd.let(cur, f.fires) != bdd.true:
+            here = bdd.cube(cur)  # one point, every bit given: a function holds there iff
+            if f.fires & here == bdd.false:  # its conjunction with it is not empty
                 break
-            if bdd.let(cur, f.error) == bdd.true:
-                kind = "range" if bdd.let(cur, f.range_first) == bdd.true else "conflict"
+            if f.error & here != bdd.false:
+                kind = "range" if f.range_first & here != bdd.false else "conflict"
                 break
             nxt = dict(cur)
             for b, u in f.next.items():
-                nxt[b] = bdd.let(cur, u) == bdd.true
+                nxt[b] = u & here != bdd.false
             cur = nxt
             key = tuple(sorted(cur.items()))
             if key in seen:
