@@ -244,7 +244,9 @@ def compare_instance(model: Path, int_ranges: list[str], timeout: float | None =
     except Grafcet2SmvError as exc:
         return Instance(name, tuple(p.name for p in files), refused=str(exc))
     t0 = time.perf_counter()
-    analysis = analyse(imported.grafcet, timeout, pair_witnesses=500)
+    # a witness for every concurrent pair: a pair only the exact check finds counts with one
+    steps = len(imported.grafcet.steps)
+    analysis = analyse(imported.grafcet, timeout, pair_witnesses=steps * steps)
     seconds = time.perf_counter() - t0
     if not analysis.complete:
         return Instance(

@@ -28,7 +28,6 @@ INDUSTRIAL = {  # compared in bench/agrafe.py, not in the unit tests (minutes ea
     "productionSystem__grafcet.productionSystem.v3__productionSystem",
     "qualityControlPlantSchumacherVerified__plant",
     "qualityControlPlantSchumacher__plant",
-    "exclusiveSelectionOfSequences__exclusiveSelectionOfSequences",
 }
 SMALL = [m for m in WITH_RESULTS if m.name.removesuffix(".grafcet") not in INDUSTRIAL]
 REFUSED = {  # refused at import (docs/import.md): the comparison says so, never compares
@@ -51,7 +50,7 @@ def test_every_instance_with_results_is_accounted_for() -> None:
     names = {m.name.removesuffix(".grafcet") for m in WITH_RESULTS}
     assert INDUSTRIAL <= names
     assert len(WITH_RESULTS) == 33
-    assert len(SMALL) == 29
+    assert len(SMALL) == 30
 
 
 @pytest.mark.parametrize("model", SMALL, ids=lambda m: m.name.split("__")[-1])
