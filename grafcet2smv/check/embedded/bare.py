@@ -86,6 +86,7 @@ class BareFacts:
     _steps_only: Node | None = field(default=None, repr=False)
     _sched: list[tuple[Node, set[str]]] | None = field(default=None, repr=False)
     _in_range: Node | None = field(default=None, repr=False)
+    _unread: set[str] | None = field(default=None, repr=False)
 
     @property
     def bdd(self) -> Manager:
@@ -447,8 +448,10 @@ def _micro_image(f: BareFacts, P: Node) -> Node:
     """Return the points one micro-step after the points ``P`` (their inputs kept)."""
     bdd, m = f.bdd, f.micro
     sched = _schedule(f)
-    used = set().union(*(bdd.support(t) for t, _ in sched)) if sched else set()
-    first = (set(m.next) - used) & set(bdd.support(P))
+    if f._unread is None:  # the written bits no cluster reads: quantified first
+        used = set().union(*(bdd.support(t) for t, _ in sched)) if sched else set()
+        f._unread = set(m.next) - used
+    first = f._unread & set(bdd.support(P))
     if first:
         P = bdd.exist(first, P)
     for t, q in sched:
