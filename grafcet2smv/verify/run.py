@@ -34,7 +34,6 @@ from ..static.happens_before import HappensBefore, build, describe_cycle
 from ..static.structural import Index, check_structure
 from ..static.witness import everything_live, trace_to
 from ..transform.plan_to_grafcet import PlanGrafcet, plan_to_grafcet
-from .bare_report import verify_grafcet
 from .causes import exclusion, root_causes
 from .grafcet_input import LoadedGrafcet, is_grafcet_model, load_grafcet_model
 from .locate import LazySpans, Places
@@ -277,6 +276,17 @@ def _explain(pg: PlanGrafcet, res: Result) -> tuple[str, ...]:
     lines = render_text(res.trace, pg.grafcet, pg.trace, indent="").splitlines()
     problems = replay_problems(res.trace, pg.grafcet)
     return tuple(lines + [f"WARNING: the trace does not replay: {p}" for p in problems])
+
+
+def verify_grafcet(
+    lg: LoadedGrafcet, opts: VerifyOptions, progress: Progress | None = None
+) -> PlanReport:
+    """Return the report of the bare-GRAFCET analyses (``verify.bare_report``, imported when
+    first needed: it brings the BDD checker and networkx, which a plan's verification does
+    not read)."""
+    from .bare_report import verify_grafcet as bare
+
+    return bare(lg, opts, progress)
 
 
 def load_for_verify(path: str | Path) -> tuple[LoadedPlan, PlanGrafcet]:

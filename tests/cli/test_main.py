@@ -32,6 +32,23 @@ def test_help_does_not_import_heavy_libraries():
     assert out.strip().splitlines()[-1] == "HEAVY:"
 
 
+def test_static_verify_of_a_plan_does_not_import_the_bdd_checker(tmp_path):
+    # the bare-GRAFCET analyses (dd, networkx) are imported only for a GRAFCET model
+    from pathlib import Path
+
+    plan = Path(__file__).resolve().parents[2] / "examples" / "package_handover.json"
+    code = (
+        "import sys; from grafcet2smv.cli.main import main;"
+        f"code = main(['verify', '--engine', 'static', '--no-cache', {str(plan)!r}]);"
+        "heavy = [m for m in ('dd', 'networkx') if m in sys.modules];"
+        "print('EXIT:%d HEAVY:%s' % (code, ','.join(heavy)))"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=tmp_path
+    ).stdout
+    assert out.strip().splitlines()[-1] == "EXIT:0 HEAVY:"
+
+
 def test_verify_in_process_leaves_the_collector_as_it_was(capsys):
     import gc
     from pathlib import Path
