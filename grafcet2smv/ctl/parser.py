@@ -225,10 +225,62 @@ class _Build(Transformer):  # type: ignore[type-arg]
         return _op(tok, s.EU(_node(p).formula, _node(q).formula), p, q)
 
 
+_OPTIONS = {"start": "start", "parser": "lalr", "lexer": "contextual"}
+
+
 @cache
 def _parser() -> Lark:
-    """Return the parser, built on first use (keeps CLI start-up fast)."""
-    return Lark(GRAMMAR, start="start", parser="lalr", lexer="contextual", transformer=_Build())
+    """Return the parser, made on first use (keeps CLI start-up fast).
+
+    Lark's analysis of GRAMMAR (its LALR tables) takes some 35 ms in a fresh process, on
+    every command that reads a formula: the analysis is stored in ``ctl._lalr`` and loaded
+    (2 ms) when its key says it is that of this GRAMMAR, these options and this version of
+    lark; else, or if it does not load, the parser is built from GRAMMAR as before.
+    """
+    from . import _lalr
+
+    if _lalr.KEY == table_key():
+        try:
+            return Lark._load_from_dict(_lalr.DATA, _lalr.MEMO, transformer=_Build())
+        except Exception:  # noqa: BLE001  # a table lark no longer reads: built below
+            pass
+    return _built()
+
+
+def _built() -> Lark:
+    """Return the parser built from GRAMMAR (lark analyses it)."""
+    return Lark(GRAMMAR, **_OPTIONS, transformer=_Build())  # type: ignore[arg-type]
+
+
+def table_key() -> str:
+    """Return the key of the stored analysis: a digest of GRAMMAR, the options and lark's version."""
+    import hashlib
+
+    from lark import __version__ as lark_version
+
+    text = json.dumps([GRAMMAR, _OPTIONS, lark_version], sort_keys=True)
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+def table_source() -> str:
+    """Return the text of ``ctl/_lalr.py`` for this GRAMMAR and lark (to store it again:
+    ``python -c "from grafcet2smv.ctl.parser import table_source as t;
+    open('grafcet2smv/ctl/_lalr.py', 'w').write(t())"``)."""
+    import pprint
+
+    from lark.grammar import Rule
+    from lark.lexer import TerminalDef
+
+    data, memo = Lark(GRAMMAR, **_OPTIONS).memo_serialize([TerminalDef, Rule])  # type: ignore[arg-type]
+    return (
+        '"""The CTL parser\'s LALR analysis as lark stores it (``parser._parser`` loads it when\n'
+        "KEY is ``parser.table_key()``; written by ``parser.table_source``, checked by a test).\n"
+        '"""\n\n'
+        "# fmt: off\n"
+        f"KEY = {table_key()!r}\n\n"
+        f"DATA = {pprint.pformat(data, width=100, sort_dicts=True)}\n\n"
+        f"MEMO = {pprint.pformat(memo, width=100, sort_dicts=True)}\n"
+    )
 
 
 def _caret(text: str, line: int, col: int) -> str:

@@ -40,6 +40,7 @@ from .locate import LazySpans, Places
 from .model import ENGINES, Finding, LazyLines, Outcome, PlanReport, Rule, VerifyOptions
 
 Progress = Callable[[int, int, str], None]
+UNDECIDED = "the static analysis does not decide this formula exactly; use --engine mc"
 
 
 def _select(
@@ -400,10 +401,27 @@ def _verify_plan(
     pending: dict[str, list[tuple[Instance, Result | None]]] = {}
     total = len(instances)
     waiting = 0  # instances left to the model checker so far
+    shown: LoadedPattern | None = None  # the pattern of the instance before (they come in runs)
     for n, inst in enumerate(instances):
-        p = inst.pattern.pattern
+        if inst.pattern is not shown:
+            shown = inst.pattern
+            p = shown.pattern
+            assumption = opts.assume or p.assume
+            ctl = p.kind == "ctl"
         if progress:
             progress(n - waiting, total, f"checking {inst.id}")
+        if ctl and inst.skipped is None and engine == "static":  # the common case, as below
+            assert inst.parsed is not None
+            results[inst.id] = decide(inst.id, inst.parsed, assumption, inst.text) or Result(
+                inst.id,
+                inst.text or "",
+                Status.UNSUPPORTED,
+                "static",
+                assumption,
+                message=UNDECIDED,
+            )
+            engines[inst.id] = "static"
+            continue
         if inst.skipped is not None:
             results[inst.id] = Result(
                 inst.id, "", Status.SKIPPED, "none", "none", message=inst.skipped
@@ -439,21 +457,10 @@ def _verify_plan(
             engines[inst.id] = "static"
             continue
         assert inst.parsed is not None
-        assumption = opts.assume or p.assume
         static = (
             decide(inst.id, inst.parsed, assumption, inst.text) if engine != "mc" else None
         )
-        if engine == "static":
-            results[inst.id] = static or Result(
-                inst.id,
-                inst.text or "",
-                Status.UNSUPPORTED,
-                "static",
-                assumption,
-                message="the static analysis does not decide this formula exactly; use --engine mc",
-            )
-            engines[inst.id] = "static"
-        elif engine == "auto" and static is not None:
+        if engine == "auto" and static is not None:
             results[inst.id], engines[inst.id] = static, "static"
         else:
             pending.setdefault(assumption, []).append((inst, static))
@@ -500,36 +507,40 @@ def _verify_plan(
             else:
                 results[inst.id], engines[inst.id] = res, "mc"
         done += len(items)
-    outcomes = []
+    outcomes: list[Outcome] = []
     holds = Status.HOLDS
     places = Places(lp, hb)  # each outcome's spans are placed when first read (LazySpans)
+    add = outcomes.append
+    shown = None
     for inst in instances:
-        p = inst.pattern.pattern
-        res = results[inst.id]
+        if inst.pattern is not shown:  # what the outcomes of one pattern share, read once
+            shown = inst.pattern
+            p = shown.pattern
+            pid, kind, severity = p.id, p.kind, p.severity
+            checked = p.check.name if p.check else p.analysis or ""
+        iid = inst.id
+        res = results[iid]
         expl = _explain(pg, res) if explain and res.trace is not None and res.status != holds else ()
-        formula = (
-            inst.text
-            if inst.text is not None
-            else ""
-            if inst.skipped
-            else (p.check.name if p.check else p.analysis or "")
-        )
-        commands = focus.get(inst.id, inst.binding.commands)
-        outcomes.append(
+        text = inst.text
+        formula = text if text is not None else "" if inst.skipped else checked
+        b = inst.binding
+        commands = focus.get(iid, b.commands) if focus else b.commands
+        vehicles = b.vehicles
+        add(
             Outcome(
-                inst.id,
-                p.id,
+                iid,
+                pid,
                 inst.title,
-                p.kind,
-                p.severity,
+                kind,
+                severity,
                 commands,
-                inst.binding.vehicles,
+                vehicles,
                 formula,
-                engines[inst.id],
+                engines[iid],
                 res,
                 expl,
-                crosses.get(inst.id),
-                LazySpans(places, res.status, p.kind, commands, inst.binding.vehicles, formula),
+                crosses.get(iid) if crosses else None,
+                LazySpans(places, res.status, kind, commands, vehicles, formula),
             )
         )
     used = {i.pattern.pattern.id for i in instances}
