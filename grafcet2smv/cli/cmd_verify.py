@@ -142,6 +142,13 @@ def verify(
     ),
 ) -> None:
     """Verify plans against the property library (exit 0 hold, 1 violated, 2 input, 3 unknown)."""
+    from .ending import pause_collector, skip_teardown
+
+    # The collector stays paused until the run ends: the imports below make objects that
+    # live on; verify_plan pauses it while the plan's model is built; resumed before the
+    # report, its first collection would rescan every object made meanwhile. The process
+    # ends without teardown.
+    pause_collector()
     from ..plan.load import max_plan_bytes
     from ..verify import VerifyOptions, exit_code
     from .common import use_binaries
@@ -197,12 +204,6 @@ def verify(
         shard=shard_k_n,
         changed_since=changed_since,
     )
-    from .ending import pause_collector, skip_teardown
-
-    # The collector stays paused until the run ends (verify_plan pauses it while the
-    # plan's model is built; resumed before the report, its first collection would
-    # rescan every object made meanwhile), and the process ends without teardown.
-    pause_collector()
     single = len(paths) == 1 and timeout is None
     result = _run(
         paths, batch, single=single, report_bad_input=single and fmt != "text", progress=progress

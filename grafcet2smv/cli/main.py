@@ -8,6 +8,7 @@ its function, so ``grafcet2smv --help`` stays fast.
 
 from __future__ import annotations
 
+import gc
 import importlib
 
 import typer
@@ -70,6 +71,18 @@ def _root(
 
 
 def _register() -> None:
+    # no cycle collection meanwhile: the command modules' imports (pydantic's models among
+    # them) make objects that live on, which each collection would scan again
+    collecting = gc.isenabled()
+    gc.disable()
+    try:
+        _import_commands()
+    finally:
+        if collecting:
+            gc.enable()
+
+
+def _import_commands() -> None:
     for name in COMMAND_MODULES:
         try:
             module = importlib.import_module(f"{__package__}.cmd_{name}")
