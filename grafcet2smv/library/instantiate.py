@@ -235,7 +235,7 @@ def instantiate_pattern(
             ctx = b.own
         else:
             ctx = b.context if shared else {**b.context, "plan_name": plan_name}
-        raw = title_shape.render(ctx) if title_shape is not None else None
+        raw = title_shape.fill(ctx) if title_shape is not None else None
         if raw is not None:
             title = squash(raw)
         else:
@@ -246,7 +246,7 @@ def instantiate_pattern(
         if formula is None:
             add(Instance(iid, lp, title, b))
             continue
-        raw = formula_shape.render(ctx) if formula_shape is not None else None
+        raw = formula_shape.fill(ctx) if formula_shape is not None else None
         if raw is not None:
             text = squash(raw)
         else:

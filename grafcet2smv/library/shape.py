@@ -112,9 +112,16 @@ class Shape:
     parts: tuple[Part, ...]
     filters: Mapping[str, Callable[..., object]]
     steps: tuple[Step, ...] = field(init=False, repr=False, compare=False)
+    # ``render`` as one function made for these steps (``_compiled``), which instantiation
+    # calls once per binding
+    fill: Callable[[Mapping[str, object]], str | None] = field(
+        init=False, repr=False, compare=False
+    )
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "steps", _steps(self.parts, self.filters))  # made once
+        steps = _steps(self.parts, self.filters)  # made once
+        object.__setattr__(self, "steps", steps)
+        object.__setattr__(self, "fill", _compiled(steps))
 
     @classmethod
     def of(cls, env: SandboxedEnvironment, template: str) -> Shape | None:
@@ -173,6 +180,46 @@ class Shape:
 
 _TEXT, _RAW, _FILTER, _JOIN, _MAPPED = range(5)
 Step = tuple[int, str, Any]  # (kind, the text or the hole's name, the filter it applies)
+
+
+def _compiled(steps: tuple[Step, ...]) -> Callable[[Mapping[str, object]], str | None]:
+    """Return ``Shape.render`` for ``steps`` as one function: the same checks of each hole's
+    value, in the same order, and the same strings joined (tested against ``render``).
+
+    The source is made from step numbers only: each literal text, name and filter reaches
+    the function as a value of its globals (``t0``, ``n0``, ``f0`` ...), never as code.
+    """
+    env: dict[str, object] = {"_strings": _strings}
+    body: list[str] = []
+    pieces: list[str] = []
+    for k, (kind, name, arg) in enumerate(steps):
+        if kind == _TEXT:
+            env[f"t{k}"] = name
+            pieces.append(f"t{k}")
+            continue
+        env[f"n{k}"] = name
+        body.append(f"    v{k} = get(n{k})")
+        if kind in (_RAW, _FILTER):
+            body.append(f"    if type(v{k}) is not str:\n        return None")
+            if kind == _RAW:
+                pieces.append(f"v{k}")
+            else:
+                env[f"f{k}"] = arg
+                body.append(f"    v{k} = str(f{k}(v{k}))")
+                pieces.append(f"v{k}")
+            continue
+        body.append(f"    if not _strings(v{k}):\n        return None")
+        if kind == _JOIN:
+            env[f"f{k}"] = arg
+            body.append(f"    v{k} = f{k}.join(v{k})")
+        else:  # _MAPPED
+            env[f"e{k}"], env[f"f{k}"] = arg
+            body.append(f"    v{k} = str(f{k}([e{k}(v) for v in v{k}]))")
+        pieces.append(f"v{k}")
+    joined = f"''.join(({', '.join(pieces)},))" if pieces else "''"
+    src = "def fill(ctx):\n    get = ctx.get\n" + "\n".join(body) + f"\n    return {joined}\n"
+    exec(src, env)  # noqa: S102  # made above from step numbers only
+    return cast(Callable[[Mapping[str, object]], str | None], env["fill"])
 
 
 def _steps(

@@ -244,6 +244,36 @@ def test_shape_refuses_what_is_not_plain_text_and_outputs() -> None:
     assert shape.render({"w": []}) is None  # missing: StrictUndefined's error
 
 
+def test_a_shapes_compiled_fill_is_its_render() -> None:
+    # every kind of step (text, raw, filter, join, mapped list), in random templates, with
+    # random contexts: strings, other values, lists of strings or not, names missing
+    env = environment(None)
+    holes = [
+        "{{ a }}", "{{ b | q }}", "{{ a | active }}", "{{ b | done }}", "{{ a | cond }}",
+        "{{ w | join(', ') }}", "{{ w | join('') }}", "{{ w | map('ended') | conj }}",
+        "{{ xs | map('done') | disj }}", "{{ a | waiting }}", "{{ b | ended }}",
+    ]  # fmt: skip
+    texts = ["", "x ", " & ", "it's {a} \"q\" ", "(", ") | ", "\n"]
+    templates = [lp.pattern.title for lp in load_library().patterns]
+    templates += [lp.pattern.formula or "" for lp in load_library().patterns]
+    rng = random.Random(5)
+    for _ in range(300):
+        templates.append(
+            "".join(rng.choice(texts) + rng.choice(holes) for _ in range(rng.randint(0, 4)))
+        )
+    values = ["p", "p q", 'x; "y"', "", 3, None, ["1", "2"], ["a"], [], ["1", 2], ("1",)]
+    shapes = [sh for t in templates if (sh := Shape.of(env, t)) is not None]
+    assert len(shapes) > 250
+    compared = set()
+    for shape in shapes:
+        for _ in range(20):
+            ctx = {n: rng.choice(values) for n in ("a", "b", "w", "xs") if rng.random() < 0.9}
+            got = shape.fill(ctx)
+            assert got == shape.render(ctx), (shape.parts, ctx)
+            compared.add(got is None)
+    assert compared == {True, False}
+
+
 def _squash_by_regex(text: str) -> str:
     """squash as it was before its shortcut for texts with nothing to collapse."""
     import re
