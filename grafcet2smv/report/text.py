@@ -26,11 +26,7 @@ LISTED = 12  # properties listed under a cause; the JSON report has them all
 
 
 def _time(t: float) -> str:
-    return f"{t * 1000:.0f} ms" if t < 1 else f"{t:.1f} s"
-
-
-def _short(formula: str, limit: int = 160) -> str:
-    return formula if len(formula) <= limit else formula[: limit - 1] + "…"
+    return f"{t * 1000:.0f} ms" if t < 1 else f"{t:.1f} s"  # as each property's line has it
 
 
 def _one_line(formula: str) -> str:
@@ -38,15 +34,6 @@ def _one_line(formula: str) -> str:
     if formula.isprintable():  # no line boundary is printable: one line already
         return formula.strip()
     return " ".join(part.strip() for part in formula.splitlines())
-
-
-def _line(o: Outcome, width: int, status: str | None = None) -> str:
-    """Return the one line of an outcome: verdict, title, the commands it is about, engine, time
-    (``status``: its status's value, when already read)."""
-    shown = [c for c in o.commands if c not in o.title] if o.kind != "structural" else []
-    about = f" [{', '.join(shown)}]" if 0 < len(shown) <= 3 else ""
-    status = o.status.value if status is None else status
-    return f"{status:<{width}}  {o.title}{about}  ({o.engine}, {_time(o.result.time_s)})"
 
 
 def _cause(r: PlanReport, f: Finding, by_id: dict[str, Outcome], width: int) -> list[str]:
@@ -108,12 +95,23 @@ def render_text(reports: Sequence[PlanReport], view: View | None = None) -> str:
         holds = Status.HOLDS.value
         by_id = {o.id: o for o in r.outcomes}
         grouped = {i for f in r.findings for i in f.breaks}
+        padded = {st: f"{st:<{width}}" for st in set(statuses)}
+        add = out.append
         for o, status in zip(r.outcomes, statuses, strict=True):
             if (only and status == holds) or (grouped and o.id in grouped):
                 continue
-            out.append(f"  {_line(o, width, status)}")
-            if o.kind == "ctl":
-                out.append(f"  {pad}{_short(_one_line(o.formula))}")
+            # one line: verdict, title, the commands it is about (those the title does not
+            # name, up to 3), engine, time; then a ctl formula on one line, cut at 160
+            kind, title = o.kind, o.title
+            shown = [c for c in o.commands if c not in title] if kind != "structural" else []
+            about = f" [{', '.join(shown)}]" if 0 < len(shown) <= 3 else ""
+            t = o.result.time_s
+            took = f"{t * 1000:.0f} ms" if t < 1 else f"{t:.1f} s"
+            add(f"  {padded[status]}  {title}{about}  ({o.engine}, {took})")
+            if kind == "ctl":
+                text = o.formula
+                text = text.strip() if text.isprintable() else _one_line(text)
+                add(f"  {pad}{text if len(text) <= 160 else text[:159] + '…'}")
         for f in r.findings:
             if f.kind == "never-starts" and _deadlocks(r) == 1:
                 continue  # shown under its deadlock
