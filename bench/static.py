@@ -17,6 +17,7 @@ checks of every mission. Not timed: building the Plan and its GRAFCET, and parsi
 process ``grafcet2smv verify --engine static --no-cache PLAN`` (start-up, reading,
 GRAFCET, library, every property, the text report), wall clock and CPU; targets:
 1,000 x 100 under 2 s, 10,000 x 2 under 5 s. The plan size limit is raised to 64 MiB.
+The package's bytecode is written first (``compile_tree``), in the other checkout too.
 
 ``--against CHECKOUT`` times the same command for this tree and for another checkout
 of the project (put first on PYTHONPATH, e.g. ``git worktree add /tmp/main main``), run
@@ -98,6 +99,19 @@ def pipeline_json(vehicles: int, commands: int) -> dict[str, object]:
     return make_plan(vehicles, commands, "pipeline").to_json_data()
 
 
+def compile_tree(tree: str) -> None:
+    """Write the bytecode of a checkout's package (``__pycache__``), as an installed package
+    has it: with PYTHONDONTWRITEBYTECODE set and no cache, every run would compile each
+    module again (some 0.25 s), and a tree with a cache would be timed against one without."""
+    import os
+    import subprocess
+    from pathlib import Path
+
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    package = Path(tree) / "grafcet2smv"
+    subprocess.run([sys.executable, "-m", "compileall", "-q", str(package)], env=env, check=True)
+
+
 def end_to_end(sizes: list[tuple[int, int]]) -> None:
     """Time ``grafcet2smv verify --engine static`` as a whole process on pipeline plans."""
     import json
@@ -109,6 +123,7 @@ def end_to_end(sizes: list[tuple[int, int]]) -> None:
 
     exe = Path(sys.executable).with_name("grafcet2smv")
     env = {**os.environ, "GRAFCET2SMV_MAX_PLAN_BYTES": str(64 * 1024 * 1024)}
+    compile_tree(str(Path(__file__).resolve().parents[1]))
     print(f"{exe.name} verify --engine static --no-cache PLAN (pipeline plans, whole process)")
     with tempfile.TemporaryDirectory() as tmp:
         for n, m in sizes:
@@ -149,6 +164,8 @@ def side_by_side(other: str, runs: int, sizes: list[tuple[int, int]]) -> None:
     exe = Path(sys.executable).with_name("grafcet2smv")
     trees = {"this tree": str(Path(__file__).resolve().parents[1]), other: other}
     base = {**os.environ, "GRAFCET2SMV_MAX_PLAN_BYTES": str(64 * 1024 * 1024)}
+    for tree in trees.values():
+        compile_tree(tree)
     print(f"{exe.name} verify --engine static --no-cache PLAN, {runs} runs each, in turn")
     with tempfile.TemporaryDirectory() as tmp:
         for n, m in sizes:
