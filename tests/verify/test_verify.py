@@ -105,6 +105,13 @@ def test_static_engine_refuses_what_it_cannot_decide() -> None:
     )
     assert rep.outcomes and all(o.status == Status.UNSUPPORTED for o in rep.outcomes)
     assert rep.exit_code == 3
+    for o in rep.outcomes:  # each says why, names the formula it did not decide
+        assert o.engine == "static" and o.result.backend == "static"
+        assert o.result.message == (
+            "the static analysis does not decide this formula exactly; use --engine mc"
+        )
+        assert o.result.formula == o.formula != ""
+        assert o.result.property == o.id and o.result.assumption == "none"  # the pattern's
 
 
 class Liar:
