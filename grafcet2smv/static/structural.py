@@ -12,14 +12,12 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 from dataclasses import dataclass, field
-from operator import attrgetter
 
 from ..library.load import Vocabulary
 from ..library.model import StructuralCheck
 from ..transform.plan_to_grafcet import PlanGrafcet
 
 Verdict = tuple[bool, str, tuple[str, ...]]
-_COMMAND = attrgetter("command")
 
 
 @dataclass(frozen=True)
@@ -44,16 +42,15 @@ class Index:
         cmd_of: dict[str, str] = {}
         kind_of: dict[str, str] = {}
         reached: dict[str, tuple[str, ...]] = {}
-        plan = pg.plan
-        for m, ids, names in zip(plan.missions, plan.mission_ids, pg.trace.step_names, strict=True):
-            # as a loop over k, cmd would fill them (in that order), with the pairs made in C
-            succ.update(zip(names[:-1], zip(names[1:]), strict=True))  # names[k] -> (names[k + 1],)
+        for m, names in zip(pg.plan.missions, pg.trace.step_names, strict=True):
+            for k in range(len(names) - 1):
+                succ[names[k]] = (names[k + 1],)
             succ[names[-1]] = ()
             final.add(names[-1])
-            commands = names[1:]
-            cmd_of.update(zip(commands, ids, strict=True))
-            kind_of.update(zip(commands, map(_COMMAND, m.commands), strict=True))
-            reached[names[0]] = tuple(commands)  # dfs of a chain from its first step
+            for name, cmd in zip(names[1:], m.commands, strict=True):
+                cmd_of[name] = cmd.id
+                kind_of[name] = cmd.command
+            reached[names[0]] = tuple(names[1:])  # dfs of a chain from its first step
         return Index(pg, vocab, succ, frozenset(final), cmd_of, kind_of, reached)
 
     def category(self, step: str) -> str | None:
