@@ -21,8 +21,7 @@ import math
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from functools import cached_property, partial
-from itertools import compress, repeat
-from operator import itemgetter, le, sub
+from operator import itemgetter
 
 from ..frozen import fast_init
 from ..plan.model import Command, Plan
@@ -368,13 +367,9 @@ def _close_pairs(
     n = len(points)
     near: dict[str, list[Command]] = {}
     by_id: dict[str, Command] = {}
-    # the points whose next point along x is within sd: the others have no neighbour (the
-    # loop below would test one point for them and stop), found without a Python loop
-    starts = compress(range(n), map(le, map(sub, xs[1:], xs), repeat(sd)))
-    for i in starts:
-        xp, yp, mp, p = points[i]
+    for i, (xp, yp, mp, p) in enumerate(points):
         j = i + 1
-        while j < n and xs[j] - xp <= sd:
+        while j < n and xs[j] - xp <= sd:  # most points have no neighbour: one test each
             _, yq, mq, q = points[j]
             xq = xs[j]
             j += 1
