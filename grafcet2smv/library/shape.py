@@ -259,10 +259,17 @@ class FormulaShape:
     numbers: dict[str, int]  # placeholder id -> its hole number
     lists: bool  # some hole is a list (its chain may be deeper than the parser allows)
     build: Callable[[list[s.Formula]], s.Formula] = field(repr=False, compare=False, default=None)  # type: ignore[assignment]
+    # ``parsed`` as one function (``_compiled_parsed``), when no hole is a list
+    fast: Callable[[Mapping[str, object]], s.Formula | None] | None = field(
+        repr=False, compare=False, default=None
+    )
 
     def __post_init__(self) -> None:
         # _substitute(skeleton, ., numbers), its dispatch on the node types made once
         object.__setattr__(self, "build", _builder(self.skeleton, self.numbers))
+        if not self.lists and _depth(self.skeleton) <= _COMPILED_DEPTH:
+            fast = _compiled_parsed(self.skeleton, self.numbers, self.holes, self.funcs)
+            object.__setattr__(self, "fast", fast)
 
     @classmethod
     def of(cls, shape: Shape | None, squash: Callable[[str], str]) -> FormulaShape | None:
@@ -308,6 +315,12 @@ class FormulaShape:
 
     def parsed(self, ctx: Mapping[str, object]) -> s.Formula | None:
         """Return the formula the real text parses to (the skeleton with the binding's ids)."""
+        if self.fast is not None:
+            return self.fast(ctx)
+        return self.substituted(ctx)
+
+    def substituted(self, ctx: Mapping[str, object]) -> s.Formula | None:
+        """Return ``parsed(ctx)`` made by ``build`` (what ``fast`` is tested against)."""
         repl: list[s.Formula] = []
         for hole, func in zip(self.holes, self.funcs, strict=True):
             value = ctx.get(hole.name)
@@ -324,6 +337,44 @@ class FormulaShape:
         if self.lists and _depth(out) > MAX_NESTING:
             return None  # the parser refuses it, in its words
         return out
+
+
+_COMPILED_DEPTH = 40  # deeper skeletons keep ``build`` (a nested expression per level)
+
+
+def _compiled_parsed(
+    skeleton: s.Formula,
+    numbers: dict[str, int],
+    holes: tuple[Hole, ...],
+    funcs: tuple[str, ...],
+) -> Callable[[Mapping[str, object]], s.Formula | None]:
+    """Return ``FormulaShape.substituted`` for a shape without list holes as one function: each
+    hole's value must be a string (checked in hole order), then the skeleton is made again with
+    ``Call(func, value)`` at each placeholder and the skeleton's other leaves themselves (tested
+    against ``substituted``). The source names values only (``h0``, ``f0``, ``c3`` ...)."""
+    env: dict[str, object] = {"Call": s.Call}
+    lines = ["def parsed(ctx):", "    get = ctx.get"]
+    for k, hole in enumerate(holes):
+        env[f"h{k}"], env[f"f{k}"] = hole.name, funcs[k]
+        lines.append(f"    v{k} = get(h{k})")
+        lines.append(f"    if type(v{k}) is not str:\n        return None")
+
+    def expr(f: s.Formula) -> str:
+        if isinstance(f, s.Call) and f.arg in numbers:
+            return f"Call(f{numbers[f.arg]}, v{numbers[f.arg]})"
+        name = f"c{len(env)}"
+        if isinstance(f, s.UNARY):
+            env[name] = type(f)
+            return f"{name}({expr(f.arg)})"
+        if isinstance(f, s.BINARY):
+            env[name] = type(f)
+            return f"{name}({expr(f.left)}, {expr(f.right)})"
+        env[name] = f  # a leaf of the skeleton, as build keeps it
+        return name
+
+    lines.append(f"    return {expr(skeleton)}")
+    exec("\n".join(lines) + "\n", env)  # noqa: S102  # made above from numbers only
+    return cast(Callable[[Mapping[str, object]], s.Formula | None], env["parsed"])
 
 
 def _strings(value: object) -> bool:

@@ -55,3 +55,34 @@ def _nodes(f: s.Formula) -> list[s.Formula]:
         out.append(x)
         stack.extend(s.children(x))
     return out
+
+
+def test_the_compiled_parsed_is_substituted() -> None:
+    # FormulaShape.parsed (one function made per shape) against substituted (the builder)
+    import re
+
+    from grafcet2smv.library.instantiate import environment, squash
+    from grafcet2smv.library.shape import FormulaShape, Shape
+
+    env = environment(None)
+    rng = random.Random(8)
+    filters = ["active", "done", "ended", "waiting", "cond"]
+    values = ["a", "x y", 'q"r', "", "Ünï", 7, None, ["a", "b"]]
+    compared = {True: 0, False: 0}
+    for _ in range(400):
+        count = iter(range(1000))
+        text = re.sub(
+            r"var\(__g2s_hole_\d+__\)",
+            lambda m: f"{{{{ h{next(count)} | {rng.choice(filters)} }}}}",
+            formula(rng, 3),
+        )
+        shape = FormulaShape.of(Shape.of(env, text), squash)
+        if shape is None:
+            continue
+        assert shape.fast is not None
+        for _ in range(10):
+            ctx = {f"h{k}": rng.choice(values) for k in range(8) if rng.random() < 0.95}
+            got = shape.parsed(ctx)
+            assert got == shape.substituted(ctx), (text, ctx)
+            compared[got is None] += 1
+    assert compared[True] > 100 and compared[False] > 100
