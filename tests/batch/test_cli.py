@@ -84,7 +84,7 @@ def line_of(path: Path, text: str) -> int:
 
 def test_action_script_verifies_the_repo_with_sarif_on_the_plan_lines_and_the_cache(tmp_path):
     repo = copy_repo(tmp_path)
-    code, first = run_action(repo, "a.sarif")
+    code, _ = run_action(repo, "a.sarif")
     assert code == 1  # some plans violate properties
     sarif = json.loads((repo / "a.sarif").read_text())
     results = sarif["runs"][0]["results"]
@@ -122,13 +122,20 @@ def test_action_script_verifies_the_repo_with_sarif_on_the_plan_lines_and_the_ca
     code2, _ = run_action(repo, "b.sarif")
     assert code2 == 1
     assert (repo / "b.sarif").read_bytes() == (repo / "a.sarif").read_bytes()
-    # and the verification itself much faster than the first run (the action's two report
-    # conversions cost the CLI's start-up whatever the cache; bench/batch.py measures 1/10)
-    t0 = time.perf_counter()
-    assert cli(repo, "verify", "plans/", "--format", "sarif", "-o", "c.sarif") == 1
-    warm = time.perf_counter() - t0
+    # and the verification itself served from the cache: every plan's progress line says so
+    # (how much faster that is, bench/batch.py measures: about 1/10; not a timed test)
+    warm = subprocess.run(
+        [str(BIN / "grafcet2smv"), "verify", "plans/", "--format", "sarif", "-o", "c.sarif"],
+        cwd=repo,
+        capture_output=True,
+        text=True,
+    )
+    assert warm.returncode == 1
     assert (repo / "c.sarif").read_bytes() == (repo / "a.sarif").read_bytes()
-    assert warm < first / 4, (first, warm)
+    progress = [ln for ln in warm.stderr.splitlines() if ln.startswith("verify: [")]
+    counts = {ln.split("]")[0].removeprefix("verify: [") for ln in progress}
+    assert counts == {f"{k}/{len(progress)}" for k in range(1, len(progress) + 1)}, warm.stderr
+    assert len(progress) > 4 and all(ln.endswith("(cached)") for ln in progress), warm.stderr
 
 
 def test_action_shards_upload_each_under_its_own_category_with_annotations_and_summary(tmp_path):
