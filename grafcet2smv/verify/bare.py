@@ -131,7 +131,10 @@ def parse_groups(specs: Sequence[str], g: Grafcet) -> list[tuple[str, ...]]:
         for n in names:
             if n not in g.step_by_name:
                 raise ValueError(f"--exclusive {spec!r}: no step {n!r} in the model")
-        groups.append(tuple(dict.fromkeys(names)))
+        twice = next((n for i, n in enumerate(names) if n in names[:i]), None)
+        if twice is not None:  # a step is always "active together" with itself
+            raise ValueError(f"--exclusive {spec!r}: step {twice!r} is named twice")
+        groups.append(names)
     return groups
 
 
@@ -222,6 +225,9 @@ def analyse(
     ``pair_traces``); the limits bound the situations listed. ``on_result`` hears of
     each result when it is decided.
     """
+    for gr in exclusive:  # as parse_groups makes them: a group of one step cannot fail
+        if len(set(gr)) != len(gr) or len(gr) < 2 or any(n not in g.step_by_name for n in gr):
+            raise ValueError(f"steps-exclusive group {gr!r}: two or more distinct steps of the model")
     t_start = time.monotonic()
     clock = Clock(timeout)
     delays = frozenset(v.name for v in g.inputs if DELAY.search(v.comment))

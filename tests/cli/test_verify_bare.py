@@ -146,6 +146,9 @@ def test_bad_models_and_options_are_one_error_line(models, capsys) -> None:
     assert code == 2 and err.startswith("error: broken.grafcet.json:2:") and "Traceback" not in err
     code, _, err = run(capsys, "clean.grafcet.json", "--exclusive", "1,9")
     assert code == 2 and "no step '9'" in err
+    # a step named twice would make a group of one step, which no situation violates
+    code, out, err = run(capsys, "clean.grafcet.json", "--exclusive", "1,1")
+    assert code == 2 and "step '1' is named twice" in err and "HOLDS" not in out
     code, _, err = run(capsys, "clean.grafcet.json", "--property", "step-reachabel")
     assert code == 2 and "did you mean 'step-reachable'" in err
 

@@ -402,3 +402,8 @@ def test_the_codes_of_an_integer_input_are_exactly_its_range() -> None:
             for a in bdd.pick_iter(u, care_vars=set(bits))
         }
         assert codes == set(range(top + 1)), top
+
+
+def test_an_exclusive_group_with_a_repeated_step_is_refused() -> None:
+    with pytest.raises(ValueError, match="distinct steps"):
+        analyse(PARALLEL, exclusive=[("1", "1")])

@@ -292,6 +292,22 @@ class Encoding:
         return TraceState(active, tuple(values), error, ins)
 
 
+# an integer is encoded value by value (its comparisons, reads and writes): past this many
+# values the encoding alone would outlast any timeout, so the checker refuses it
+MAX_INT_VALUES = 4096
+
+
+def _width(name: str, lo: int, hi: int) -> int:
+    """Return the bits of the binary code of ``lo..hi`` (EncodingError past MAX_INT_VALUES)."""
+    if hi - lo + 1 > MAX_INT_VALUES:
+        raise EncodingError(
+            f"integer {name!r} has {hi - lo + 1} values ({lo}..{hi}): the embedded checker"
+            f" encodes integers value by value, up to {MAX_INT_VALUES:,} values; give a"
+            " narrower range (--int-range) or use an export to NuSMV"
+        )
+    return max(0, (hi - lo).bit_length())
+
+
 def _order(g: Grafcet) -> list[tuple[str, str]]:
     """Return (kind, name) in BDD order: each step, what it writes, what its exits read."""
     placed: set[tuple[str, str]] = set()
@@ -368,7 +384,7 @@ def encode(g: Grafcet, bdd: Manager | None = None, collapsed: Collapsed | None =
             else:
                 rng = decl.type
                 assert not isinstance(rng, str)
-                width = max(0, (rng.hi - rng.lo).bit_length())
+                width = _width(name, rng.lo, rng.hi)
                 bits = tuple(f"V.{name}.{j}" for j in range(width))
                 ints[name] = (rng.lo, rng.hi, bits)
                 state_bits.extend(bits)
@@ -377,7 +393,7 @@ def encode(g: Grafcet, bdd: Manager | None = None, collapsed: Collapsed | None =
             if isinstance(rng, str):
                 inputs[name] = f"I.{name}"
             else:
-                width = max(0, (rng.hi - rng.lo).bit_length())
+                width = _width(name, rng.lo, rng.hi)
                 bits = tuple(f"I.{name}.{j}" for j in range(width))
                 int_inputs[name] = (rng.lo, rng.hi, bits)
         else:
@@ -386,7 +402,7 @@ def encode(g: Grafcet, bdd: Manager | None = None, collapsed: Collapsed | None =
                 prevs[name] = f"P.{name}"
                 state_bits.append(prevs[name])
             else:
-                width = max(0, (rng.hi - rng.lo).bit_length())
+                width = _width(name, rng.lo, rng.hi)
                 bits = tuple(f"P.{name}.{j}" for j in range(width))
                 int_prevs[name] = (rng.lo, rng.hi, bits)
                 state_bits.extend(bits)
