@@ -11,10 +11,12 @@ Errors are only encoded when the model can produce them:
   firing always removes its lowest-ranked (topological order) upstream step and
   adds only higher-ranked steps, so the set of active steps strictly decreases
   in the lexicographic order of ranks and a transient evolution never revisits
-  a situation. With a cycle, an evolution that has fired N times, N being the
-  number of situations (2^|steps| x the internal variables' domains), has
-  visited N + 1 situations and so (pigeonhole) revisits one: being
-  deterministic, it cycles forever. The micro-step counter is bounded by N.
+  a situation. With a cycle an evolution may revisit one; being deterministic
+  (the inputs stay latched), it then cycles for ever, and it revisits one
+  exactly when it never stabilises (finitely many situations). The encodings
+  need no counter for this: instability is "this event's evolution never
+  reaches a stable state", a CTL condition (GAL: ``EG`` of "not stable") or a
+  guess that fairness checks (SMV), see docs/exports.md.
 """
 
 from __future__ import annotations
@@ -22,7 +24,6 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
-from ..errors import ExportError
 from ..grafcet.expr import Expr
 from ..grafcet.expr import variables as expr_variables
 from ..grafcet.model import Grafcet
@@ -30,40 +31,29 @@ from ..grafcet.relation import Relation, derive
 from .base import Element
 from .names import Namer
 
-MAX_BOUND = 2**31 - 2
-
-
 @dataclass(frozen=True)
 class Analysis:
-    """Which errors a GRAFCET can produce, its micro-step bound and its edge inputs."""
+    """Which errors a GRAFCET can produce and its edge inputs."""
 
     conflict: bool
     range: bool
-    cyclic: bool
-    bound: int  # micro-step counter bound (0 when not cyclic)
+    cyclic: bool  # an evolution may never stabilise
     edges: tuple[str, ...]  # inputs whose previous value is needed
 
     @property
+    def sinks(self) -> bool:
+        """Return True if the model has error sinks (conflict, range): ``aux_err`` and copies."""
+        return self.conflict or self.range
+
+    @property
     def errors(self) -> bool:
-        return self.conflict or self.range or self.cyclic
+        return self.sinks or self.cyclic
 
 
 def analyse(g: Grafcet, rel: Relation | None = None) -> Analysis:
-    """Return the error capabilities, bound and edge inputs of ``g`` (from its relation)."""
+    """Return the error capabilities and edge inputs of ``g`` (from its relation)."""
     rel = derive(g) if rel is None else rel
-    bound = 0
-    if rel.cyclic:
-        if rel.situations > MAX_BOUND:
-            raise ExportError(
-                f"GRAFCET {g.name!r} has a cyclic step graph and {len(g.steps)} steps: the safe"
-                " micro-step bound (number of situations) exceeds 2^31; not exported"
-            )
-        # the first micro-step of an event (stored actions on events) comes before the
-        # search for stability
-        bound = rel.situations + int(rel.first)
-    return Analysis(
-        bool(rel.conflicts or rel.clashes), bool(rel.ranges), rel.cyclic, bound, rel.edges
-    )
+    return Analysis(bool(rel.conflicts or rel.clashes), bool(rel.ranges), rel.cyclic, rel.edges)
 
 
 @dataclass(frozen=True)

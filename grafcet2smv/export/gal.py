@@ -53,7 +53,7 @@ from .encoding import (
     output_definition,
 )
 from .names import comment, mangle
-from .relativise import invariant_body, reachable_body, relativise
+from .relativise import SINK, invariant_body, reachable_body, reads_instability, relativise
 from .smv import step_comment
 from .templating import render
 
@@ -130,12 +130,14 @@ def input_values(g: Grafcet, name: str) -> range:
 def _flag_gal(kind: str, an: Analysis) -> str:
     if kind == "stable":
         return "(aux_st == 1)"
-    if not an.errors:
+    if an.cyclic and kind in ("error", "unstable"):  # export_gal sends these to the .ctl file
+        raise ExportError(f"the atom {kind} of a cyclic GRAFCET is not propositional in GAL")
+    if not an.sinks:
         return "false"
     return {
         "error": "(aux_err != 0)",
         "conflict": "(aux_err == 1 || aux_err == 2)",
-        "unstable": "(aux_err == 3)",
+        "unstable": "false",
     }[kind]
 
 
@@ -201,16 +203,21 @@ def ctl_text(
             return '("' + gal_expr(x, g, n, steps).replace(" ", "") + '")'
         raise ExportError(f"cannot export {x!r} to its-ctl")
 
+    # the state an unstable event leads to (relativise.SINK): entered by the event, and its
+    # (deterministic) evolution never reaches a stable state
+    unstable = "((aux_ev=1) && EG((aux_st=0)))" if an.cyclic else FALSE
+    sink = {"error": "(aux_err>=1)", "conflict": "((aux_err=1) || (aux_err=2))"}
+
     def flag(kind: str) -> str:
         if kind == "stable":
             return "(aux_st=1)"
-        if not an.errors:
-            return FALSE
-        return {
-            "error": "(aux_err>=1)",
-            "conflict": "((aux_err=1) || (aux_err=2))",
-            "unstable": "(aux_err=3)",
-        }[kind]
+        if kind == "unstable":
+            return unstable
+        if not an.sinks:
+            return unstable if kind == "error" else FALSE
+        if kind == "error" and an.cyclic:
+            return f"({sink['error']} || {unstable})"
+        return sink[kind]
 
     def go(x: s.Formula) -> str:
         if isinstance(x, s.Bool):
@@ -334,21 +341,21 @@ def _variables(target: Target, an: Analysis, n: ModelNames) -> list[tuple[str, i
         low = bottom(g, e) or 0
         variables.append((n.prev[e], low, comment(f"{e} at the previous event (edges)")))
     variables.append(("aux_st", 1, "1: a state of the GRAFCET (stable, initial or error sink)"))
-    if an.errors:
-        variables.append((ERROR_CODE, 0, "error sink: 0 none, 1 conflict, 2 range, 3 unstable"))
+    if an.cyclic:
+        variables.append(("aux_ev", 0, "1 in the state an event leads to, until the first firing"))
+    if an.sinks:
+        variables.append((ERROR_CODE, 0, "error sink: 0 none, 1 conflict, 2 range"))
         for st in g.steps:
             variables.append(
                 (n.bstep[st.name], 0, comment(f"step {st.name} when the event started"))
             )
         for v in g.internals:
             variables.append((n.bvar[v.name], 0, comment(f"{v.name} when the event started")))
-    if an.cyclic:
-        variables.append(("aux_cnt", 0, f"micro-steps of this event (unstable at {an.bound})"))
     for t in g.transitions:
         variables.append((n.trans[t.name], 0, comment(f"1 while transition {t.name} fires")))
     by_ident = {v[0]: v for v in variables}
     order = declaration_order(
-        g, n, list(by_ident), head=("aux_st", ERROR_CODE, "aux_cnt"), transition_ident=n.trans
+        g, n, list(by_ident), head=("aux_st", "aux_ev", ERROR_CODE), transition_ident=n.trans
     )
     return [by_ident[i] for i in order]
 
@@ -389,8 +396,6 @@ def _fire(
         why = comment(f"on {a.when} of step {a.step}: {a.variable} := {to_text(a.value, True)}")
         run = f"aux_a{w.index} = 1; {_compute(w, n, g)}"
         body.append(f"{_assign_if(term(w.runs), run)} // {why}")
-    if an.cyclic:
-        body.append(_assign_if(f"aux_cnt == {an.bound}", f"{ERROR_CODE} = 3;"))
     for c in rel.clashes:
         body.append(_assign_if(f"{ERROR_CODE} == 0 && {term(c.term)}", f"{ERROR_CODE} = 1;"))
     for p in rel.problems:
@@ -404,9 +409,7 @@ def _fire(
         _assign_if(f"aux_a{w.index} == 1", f"{n.internal[w.variable]} = aux_u{w.index};")
         for w in rel.writes
     ]
-    if an.cyclic:
-        update.append("aux_cnt = aux_cnt + 1;")
-    if an.errors:
+    if an.sinks:
         restore = [f"{n.step[s.name]} = {n.bstep[s.name]};" for s in g.steps]
         restore += [f"{n.internal[v.name]} = {n.bvar[v.name]};" for v in g.internals]
         body += _block(f"if ({ERROR_CODE} == 0)", update)[:-1] + _block("} else", restore)
@@ -417,6 +420,8 @@ def _fire(
     body += [f"aux_n_{n.step[st]} = 0;" for st in settled]
     if rel.first:
         body.append("aux_first = 0;")
+    if an.cyclic:
+        body.append("aux_ev = 0;")
     return body + ending
 
 
@@ -439,22 +444,22 @@ def _model(
     guards = {f.transition: f"({gal_term(f.guard, rel, n, flags)})" for f in rel.firings}
     # outside aux_fire no flag is set: "some transition is firable" reads the guards
     anyf = f"({gal_term(rel.firable, rel, n, guards.__getitem__)})" if rel.firings else "false"
-    no_error = f" && {ERROR_CODE} == 0" if an.errors else ""
+    no_error = f" && {ERROR_CODE} == 0" if an.sinks else ""
     # once the GRAFCET is stable again, reset what it does not keep: inputs whose edges are
     # not read, the copies of the situation, the micro-step counter
     settle = [
         f"{n.input[v.name]} = {bottom(g, v.name) or 0};" for v in g.inputs if v.name not in an.edges
     ]
-    if an.errors:
+    if an.sinks:
         settle += [f"{n.bstep[s.name]} = 0;" for s in g.steps]
         settle += [f"{n.bvar[v.name]} = 0;" for v in g.internals]
     if an.cyclic:
-        settle.append("aux_cnt = 0;")
+        settle.append("aux_ev = 0;")
     if rel.first:
         settle.append("aux_first = 0;")
     settled = _block("if (aux_st == 1)", settle) if settle else []
     event = [f"{n.prev[e]} = {n.input[e]};" for e in an.edges]
-    if an.errors:
+    if an.sinks:
         event += [f"{n.bstep[s.name]} = {n.step[s.name]};" for s in g.steps]
         event += [f"{n.bvar[v.name]} = {n.internal[v.name]};" for v in g.internals]
     event += [f'self."aux_in_{n.input[v.name]}";' for v in g.inputs]
@@ -463,6 +468,8 @@ def _model(
         runs = relation.AnyOf(tuple(w.runs for w in rel.writes if w.action.when == "event"))
         event.append("aux_first = 1;")
         moving = f"({anyf} || {gal_term(runs, rel, n, guards.__getitem__)})"
+    if an.cyclic:
+        event.append("aux_ev = 1;")
     event += [_assign_if(moving, "aux_st = 0;"), *settled]
     transitions = [
         GalTransition(
@@ -477,7 +484,7 @@ def _model(
             head = f'aux_in_{i}_{j} [true] label "aux_in_{i}"'
             shown = str(value) if value >= 0 else f"({value})"
             transitions.append(GalTransition(head, inline=f"{{ {i} = {shown}; }}"))
-    stable = f"{ERROR_CODE} == 0 && {anyf}" if an.errors else anyf
+    stable = f"{ERROR_CODE} == 0 && {anyf}" if an.sinks else anyf
     ending = ["aux_st = 1;", _assign_if(stable, "aux_st = 0;"), *settled]
     transitions.append(
         GalTransition(
@@ -487,7 +494,7 @@ def _model(
             " before it",
         )
     )
-    if an.errors:
+    if an.sinks:
         head = f"aux_sink [{ERROR_CODE} != 0]"
         transitions.append(GalTransition(head, inline="{ }", why="an error sink loops on itself"))
     return {"variables": variables, "transitions": transitions}
@@ -519,7 +526,7 @@ def export_gal(
     g = target.grafcet
     rel = relation.derive(g)
     an = analyse(g, rel)
-    n = model_names(g, an, [q.id for q in queries], with_copies=an.errors)
+    n = model_names(g, an, [q.id for q in queries], with_copies=an.sinks)
     n.aux("aux_st", "stable state")
     for ident, what in (
         (EVENT_TRANSITION, "external event"),
@@ -527,10 +534,10 @@ def export_gal(
         ("aux_sink", "error sink self-loop"),
     ):
         n.aux(ident, what)
-    if an.errors:
+    if an.sinks:
         n.aux(ERROR_CODE, "error kind")
     if an.cyclic:
-        n.aux("aux_cnt", "micro-step counter")
+        n.aux("aux_ev", "state entered by an external event")
     if rel.first:
         n.aux("aux_first", "first micro-step of an event")
     for st in settled_steps(rel):
@@ -550,6 +557,8 @@ def export_gal(
         name = n.prop[q.id]
         inv, reach = invariant_body(q.formula), reachable_body(q.formula)
         why = comment(f"{q.id}: {q.text}")
+        if an.cyclic and reads_instability(q.formula):
+            inv = reach = None  # instability is a CTL condition (EG): the .ctl file
         if inv is not None or reach is not None:
             if inv is not None:
                 kind, text = "invariant", prop_expr(s.Implies(s.Flag("stable"), inv), g, n, an)
@@ -560,7 +569,7 @@ def export_gal(
         elif fair and needs_fairness(q.formula):
             refused.append(ExportedProperty(q.id, name, "", "ctl", "", FAIRNESS_REFUSAL))
         else:
-            text = ctl_text(relativise(q.formula), g, n, an)
+            text = ctl_text(relativise(q.formula, sink=SINK if an.cyclic else None), g, n, an)
             ctl.append((name, text, why))
             exported[q.id] = ExportedProperty(q.id, name, text, "ctl", ".ctl")
     context = _model(target, rel, an, n)
@@ -569,8 +578,8 @@ def export_gal(
         name=gal_name,
         title=comment(g.name),
         errors=an.errors,
+        sinks=an.sinks,
         cyclic=an.cyclic,
-        bound=an.bound,
         first=rel.first,
     )
     text = render("gal/model.gal.j2", context, templates)

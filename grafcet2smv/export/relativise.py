@@ -1,10 +1,10 @@
-"""Return CTL formulas relativised to the stable states of a micro-step encoding.
+"""Return CTL formulas relativised to the observable states of a micro-step encoding.
 
 An encoding whose tool states include transient situations observes the
 GRAFCET's Kripke structure (spec §3) only at stable states ``S``. Every
-transient evolution is finite and deterministic (``encoding`` bounds it), so
-the paths from a stable state correspond one to one to the GRAFCET's paths,
-and (Clarke-Emerson CTL, restricted to observable states):
+transient evolution is deterministic (the inputs stay latched), so the paths
+from a stable state correspond one to one to the GRAFCET's paths, and
+(Clarke-Emerson CTL, restricted to observable states):
 
     EX f    ->  EX E[!S U (S & f)]        AX f  ->  AX A[!S U (S & f)]
     EF f    ->  EF (S & f)                AF f  ->  AF (S & f)
@@ -12,6 +12,21 @@ and (Clarke-Emerson CTL, restricted to observable states):
     E[f U g] -> E[(S -> f) U (S & g)]     A[f U g] -> A[(S -> f) U (S & g)]
 
 Atoms are only read at stable states. ``STABLE`` stands for ``S``.
+
+With a cyclic step graph an evolution may never stabilise (spec §2.4: the
+error "unstable"). The encodings then have no counter and no sink for it: the
+state an unstable event leads to, ``U`` (``sink``), stands for the GRAFCET's
+error sink. It still holds the situation the event started from, and from it
+the tool only runs the transient loop, which meets no observable state again.
+With ``O = S | U`` the observable states, the table above holds with ``O`` for
+``S``, except that at ``U`` (a state of the GRAFCET whose only successor is
+itself) ``EX f`` and ``AX f`` are ``f``:
+
+    EX f  ->  (U & f) | EX E[!O U (O & f)]      AX f  ->  (U & f) | AX A[!O U (O & f)]
+
+(at ``U`` the right disjuncts are false: no path from it reaches ``O``; at a
+stable state ``U & f`` is false). EF, AF, EG, AG, EU and AU need no change: at
+``U`` they read ``f`` (or ``g``) there and nothing after, as on a sink's loop.
 """
 
 from __future__ import annotations
@@ -19,11 +34,20 @@ from __future__ import annotations
 from ..ctl import syntax as s
 
 STABLE = s.Flag("stable")
+SINK = s.Flag("unstable")  # the user's atom ``unstable`` is this state, read at O
 
 
-def relativise(f: s.Formula, stable: s.Formula = STABLE) -> s.Formula:
-    """Return ``f`` relativised to the states where ``stable`` holds."""
-    S = stable
+def reads_instability(f: s.Formula) -> bool:
+    """Return True if ``f`` reads the atoms ``error`` or ``unstable`` (instability)."""
+    return any(isinstance(x, s.Flag) and x.kind in ("error", "unstable") for x in s.subformulas(f))
+
+
+def relativise(
+    f: s.Formula, stable: s.Formula = STABLE, sink: s.Formula | None = None
+) -> s.Formula:
+    """Return ``f`` relativised to the states where ``stable`` holds, or ``sink`` (the state
+    an unstable event leads to, when the encoding has one)."""
+    S = stable if sink is None else s.Or(stable, sink)
 
     def go(x: s.Formula) -> s.Formula:
         if isinstance(x, s.LEAVES):
@@ -32,10 +56,11 @@ def relativise(f: s.Formula, stable: s.Formula = STABLE) -> s.Formula:
             return s.Not(go(x.arg))
         if isinstance(x, s.And | s.Or | s.Implies | s.Iff):
             return type(x)(go(x.left), go(x.right))
-        if isinstance(x, s.EX):
-            return s.EX(s.EU(s.Not(S), s.And(S, go(x.arg))))
-        if isinstance(x, s.AX):
-            return s.AX(s.AU(s.Not(S), s.And(S, go(x.arg))))
+        if isinstance(x, s.EX | s.AX):
+            arg = go(x.arg)
+            until = s.EU if isinstance(x, s.EX) else s.AU
+            step = type(x)(until(s.Not(S), s.And(S, arg)))
+            return step if sink is None else s.Or(s.And(sink, arg), step)
         if isinstance(x, s.EF | s.AF):
             return type(x)(s.And(S, go(x.arg)))
         if isinstance(x, s.EG | s.AG):

@@ -50,7 +50,7 @@ from .encoding import (
     output_definition,
 )
 from .names import comment
-from .relativise import invariant_body, relativise
+from .relativise import SINK, invariant_body, reads_instability, relativise
 from .templating import render
 
 FLAVOURS = ("nusmv", "nuxmv")
@@ -176,8 +176,12 @@ def event_runs(rel: relation.Relation) -> relation.AnyOf:
     )
 
 
-def smv_ctl(f: s.Formula, g: Grafcet, n: ModelNames) -> str:
-    """Return a resolved (and relativised) CTL formula in NuSMV syntax."""
+def smv_ctl(f: s.Formula, g: Grafcet, n: ModelNames, an: Analysis | None = None) -> str:
+    """Return a resolved (and relativised) CTL formula in NuSMV syntax; in a cyclic model
+    (``an``) the atom ``error`` is a sink's or the unstable state's."""
+    flags = dict(FLAGS)
+    if an is not None and an.cyclic:
+        flags["error"] = "(aux_error | aux_unstable)"
 
     def go(x: s.Formula) -> str:
         if isinstance(x, s.Bool):
@@ -185,7 +189,7 @@ def smv_ctl(f: s.Formula, g: Grafcet, n: ModelNames) -> str:
         if isinstance(x, s.Pred):
             return smv_expr(x.expr, g, n)
         if isinstance(x, s.Flag):
-            return FLAGS[x.kind]
+            return flags[x.kind]
         if isinstance(x, s.Not):
             return f"!({go(x.arg)})"
         if isinstance(x, s.And | s.Or | s.Implies | s.Iff):
@@ -277,11 +281,16 @@ def _model(
     if rel.first:
         variables.append(("aux_first", "boolean", "the first micro-step of an event"))
         inits.append(("aux_first", "FALSE"))
-    if fair:
+    if fair or an.cyclic:
         variables.append(("aux_ev", "boolean", "this state was entered by an external event"))
         inits.append(("aux_ev", "FALSE"))
-    if an.errors:
-        variables.append(("aux_err", "0..3", "error sink: 0 none, 1 conflict, 2 range, 3 unstable"))
+    if an.cyclic:
+        variables.append(
+            ("aux_hu", "boolean", "guess: this event's evolution never stabilises (unstable)")
+        )
+        inits.append(("aux_hu", "FALSE"))
+    if an.sinks:
+        variables.append(("aux_err", "0..2", "error sink: 0 none, 1 conflict, 2 range"))
         inits.append(("aux_err", "0"))
         for st in g.steps:
             variables.append(
@@ -293,15 +302,10 @@ def _model(
                 (n.bvar[v.name], vtype(v.name), comment(f"{v.name} when the event started"))
             )
             inits.append((n.bvar[v.name], lit(v.init)))
-    if an.cyclic:
-        variables.append(
-            ("aux_cnt", f"0..{an.bound}", "micro-steps of this event (instability bound)")
-        )
-        inits.append(("aux_cnt", "0"))
 
     by_ident = {v[0]: v for v in variables}
     order = declaration_order(
-        g, n, list(by_ident), head=("aux_init", "aux_first", "aux_ev", "aux_err", "aux_cnt")
+        g, n, list(by_ident), head=("aux_init", "aux_first", "aux_ev", "aux_hu", "aux_err")
     )
     variables = [by_ident[i] for i in order]
 
@@ -329,14 +333,27 @@ def _model(
             ("aux_event_action", term(event_runs(rel)), "a stored action on the event runs")
         )
         moving = "(aux_firing | aux_event_action)"
-    if an.errors:
-        defines.append(("aux_error", "(aux_err != 0)", "an error sink"))
-        defines.append(("aux_conflict", "(aux_err = 1 | aux_err = 2)", "conflict or range error"))
-        defines.append(("aux_unstable", "(aux_err = 3)", "unstable GRAFCET"))
-    else:
+    if not an.errors:
         note = "no error is possible in this GRAFCET (docs/exports.md)"
         for d in ("aux_error", "aux_conflict", "aux_unstable"):
             defines.append((d, "FALSE", note))
+    if an.sinks:
+        defines.append(("aux_error", "(aux_err != 0)", "an error sink (conflict or range)"))
+        defines.append(("aux_conflict", "(aux_err = 1 | aux_err = 2)", "conflict or range error"))
+    elif an.cyclic:
+        note = "no conflict or range error is possible in this GRAFCET (docs/exports.md)"
+        for d in ("aux_error", "aux_conflict"):
+            defines.append((d, "FALSE", note))
+    if an.cyclic:
+        defines.append(
+            (
+                "aux_unstable",
+                "(aux_ev & aux_hu)",
+                "an unstable event's first state, standing for its error sink (on fair paths)",
+            )
+        )
+    elif an.sinks:
+        defines.append(("aux_unstable", "FALSE", "no cycle: every evolution stabilises"))
     defines.append(
         (
             "aux_stable",
@@ -354,7 +371,7 @@ def _model(
             (n.output[o.name], " | ".join(parts) if parts else "FALSE", comment(f"output {o.name}"))
         )
 
-    if an.errors:
+    if an.sinks:
         errs: list[str] = []
         if an.conflict:
             clash = term(
@@ -368,15 +385,6 @@ def _model(
             out = term(relation.AnyOf(tuple(p.term for p in rel.ranges)))
             defines.append(("aux_range_now", out, "a stored action leaves its range"))
             errs.append("aux_range_now")
-        if an.cyclic:
-            defines.append(
-                (
-                    "aux_unstable_now",
-                    f"(aux_cnt = {an.bound})",
-                    "the evolution revisited a situation",
-                )
-            )
-            errs.append("aux_unstable_now")
         defines.append(
             ("aux_errnow", f"({' | '.join(errs)})", "this micro-step ends in an error sink")
         )
@@ -384,7 +392,7 @@ def _model(
     def case(branches: list[tuple[str, str]]) -> str:
         return "case " + " ".join(f"{c} : {v};" for c, v in branches) + " esac"
 
-    restore = an.errors
+    restore = an.sinks
     for r in rel.steps:
         x = n.step[r.step]
         br = (
@@ -414,11 +422,14 @@ def _model(
     nexts.append(("aux_init", "FALSE"))
     if rel.first:
         nexts.append(("aux_first", "aux_event"))
-    if fair:
+    if fair or an.cyclic:
         nexts.append(("aux_ev", case([("aux_error", "aux_ev"), ("TRUE", "aux_event")])))
-    if an.errors:
+    if an.cyclic:
+        # the guess is taken at the event; INVAR forbids it in a stable state, so a wrong
+        # guess dies where its evolution stabilises, and fairness drops an unguessed loop
+        nexts.append(("aux_hu", case([("aux_event", "{FALSE, TRUE}"), ("TRUE", "aux_hu")])))
+    if an.sinks:
         kinds = [("aux_conflict_now", "1", an.conflict), ("aux_range_now", "2", an.range)]
-        kinds.append(("aux_unstable_now", "3", an.cyclic))
         br = [("aux_error", "aux_err"), ("aux_stable", "0")]
         br += [(k, v) for k, v, on in kinds if on] + [("TRUE", "0")]
         nexts.append(("aux_err", case(br)))
@@ -436,20 +447,6 @@ def _model(
                     case([("aux_event", n.internal[v.name]), ("TRUE", n.bvar[v.name])]),
                 )
             )
-    if an.cyclic:
-        nexts.append(
-            (
-                "aux_cnt",
-                case(
-                    [
-                        ("aux_error", "aux_cnt"),
-                        ("aux_stable", "0"),
-                        (f"aux_cnt < {an.bound}", "aux_cnt + 1"),
-                        ("TRUE", "aux_cnt"),
-                    ]
-                ),
-            )
-        )
     keyword = "JUSTICE" if flavour == "nuxmv" else "FAIRNESS"
     fairness = [(keyword, expr, why) for expr, why in fair]
     return {
@@ -490,7 +487,7 @@ def export_smv(
     g = target.grafcet
     rel = relation.derive(g)
     an = analyse(g, rel)
-    n = model_names(g, an, [q.id for q in queries], with_copies=an.errors)
+    n = model_names(g, an, [q.id for q in queries], with_copies=an.sinks)
     if rel.first:
         n.aux("aux_first", "first micro-step of an event")
         n.aux("aux_event_action", "a stored action on the event runs")
@@ -505,34 +502,36 @@ def export_smv(
         n.aux(ident, what)
     for flag in ("error", "conflict", "unstable"):
         n.namer.reserve(FLAGS[flag], Element("flag", flag))
-    if an.errors:
+    if an.sinks:
         n.aux(ERROR_CODE, "error kind")
         n.aux("aux_errnow", "error in this micro-step")
-        for ident, on in (
-            ("aux_conflict_now", an.conflict),
-            ("aux_range_now", an.range),
-            ("aux_unstable_now", an.cyclic),
-        ):
+        for ident, on in (("aux_conflict_now", an.conflict), ("aux_range_now", an.range)):
             if on:
                 n.aux(ident, ident[4:].replace("_now", "") + " in this micro-step")
     if an.cyclic:
-        n.aux("aux_cnt", "micro-step counter")
+        n.aux("aux_hu", "guess: the event's evolution never stabilises")
     justice = justice_for(target, assumption)
     fair: list[tuple[str, str]] = []
-    if justice:
+    if justice or an.cyclic:
         n.aux("aux_ev", "state entered by an external event")
-        err = "aux_error | " if an.errors else ""
-        for j in justice:
-            why = f"commands-finish: infinitely often, step {j.step} inactive or {j.input} (events)"
-            fair.append((f"{err}(aux_ev & (!{n.step[j.step]} | {n.input[j.input]}))", comment(why)))
+    # a path that ends in a guessed unstable loop stands for one that ends in its error
+    # sink: it is fair
+    err = ("aux_hu | " if an.cyclic else "") + ("aux_error | " if an.sinks else "")
+    for j in justice:
+        why = f"commands-finish: infinitely often, step {j.step} inactive or {j.input} (events)"
+        fair.append((f"{err}(aux_ev & (!{n.step[j.step]} | {n.input[j.input]}))", comment(why)))
+    if an.cyclic and not justice:
+        why = "infinitely often a state of the GRAFCET, or in an evolution guessed unstable"
+        fair.append((f"({STABLE_MARK} | aux_hu)", comment(why)))
     props: list[ExportedProperty] = []
     specs: list[tuple[str, str, str, str]] = []
+    sink = SINK if an.cyclic else None
     for q in queries:
         body = invariant_body(q.formula)
-        if body is not None:
-            kind, text = "INVARSPEC", smv_ctl(s.Implies(s.Flag("stable"), body), g, n)
+        if body is not None and not (an.cyclic and reads_instability(body)):
+            kind, text = "INVARSPEC", smv_ctl(s.Implies(s.Flag("stable"), body), g, n, an)
         else:
-            kind, text = "CTLSPEC", smv_ctl(relativise(q.formula), g, n)
+            kind, text = "CTLSPEC", smv_ctl(relativise(q.formula, sink=sink), g, n, an)
         name = n.prop[q.id]
         specs.append((kind, name, text, comment(f"{q.id}: {q.text}")))
         props.append(ExportedProperty(q.id, name, text, kind, ""))
@@ -542,9 +541,9 @@ def export_smv(
         flavour=flavour,
         assumption=assumption if justice else "none",
         specs=specs,
-        errors=an.errors,
-        bound=an.bound,
-        first=rel.first,
+        sinks=an.sinks,
+        cyclic=an.cyclic,
+        invars=["!(aux_hu & aux_stable)"] if an.cyclic else [],
     )
     text = render("smv/model.smv.j2", context, templates)
     return Export(text, {}, dict(n.namer.backmap), tuple(props))

@@ -302,14 +302,25 @@ class GalRunner:
 
 
 def explore(model: GalModel, limit: int = 300_000) -> tuple[set[Any], dict[Any, list[Any]]]:
-    """Return the reachable states (frozen) and successors of a GAL model."""
+    """Return the reachable states (frozen) and successors of a GAL model.
+
+    In a cyclic model (``aux_ev``) a transient state (``aux_st == 0``) is one situation
+    under one input vector, its evolution deterministic (instability reads that): nothing
+    in it stays unknown.
+    """
+    from .smv_subset import concrete
+
     r = GalRunner(model)
     init = tuple(sorted(model.vars.items()))
     seen, todo = {init}, [init]
     edges: dict[Any, list[Any]] = {}
+
+    def split(x: dict[str, Any]) -> list[dict[str, Any]]:
+        return concrete(x) if x.get("aux_st") == 0 and "aux_ev" in model.vars else [x]
+
     while todo:
         s = todo.pop()
-        succ = [tuple(sorted(x.items())) for _, x in r.successors(dict(s))]
+        succ = [tuple(sorted(y.items())) for _, x in r.successors(dict(s)) for y in split(x)]
         edges[s] = succ
         for x in succ:
             if x not in seen:

@@ -120,6 +120,34 @@ def unstable() -> Grafcet:
     )
 
 
+def unstable_tail() -> Grafcet:
+    """An unstable cycle that does not contain the situation the event starts from.
+
+    With a and b from step 0: 0 -> (1, m) -> (2, !m) -> (1, !m) -> (2, m) -> (1, m), a revisit
+    of a situation after the first micro-step. From 1 with c and m, 3 is entered with 2
+    (m := 1 against m := !m = 0: a conflict). From 0, c without a enters 3 (m := 1).
+    """
+    return ensure_valid(
+        Grafcet(
+            "unstable_tail",
+            (Step("0", True), Step("1"), Step("2"), Step("3")),
+            (
+                Transition("t0", ("0",), ("1",), Var("a")),
+                Transition("t1", ("1",), ("2",), Var("b")),
+                Transition("t2", ("2",), ("1",), Var("b")),
+                Transition("t4", ("1",), ("3",), conj(Var("c"), Var("m"))),
+                Transition("t5", ("0",), ("3",), conj(Var("c"), Not(Var("a")))),
+                Transition("t3", ("3",), ("0",), conj(Var("a"), Not(Var("b")), Not(Var("c")))),
+            ),
+            _inp("a", "b", "c") + (VarDecl("m", VarKind.INTERNAL),),
+            (
+                StoredAction("2", "m", Not(Var("m")), "activation"),
+                StoredAction("3", "m", Const(True), "activation"),
+            ),
+        )
+    )
+
+
 def edges() -> Grafcet:
     """Rising and falling edges: 1 -> 2 on rise(a), 2 -> 1 on fall(a)."""
     return ensure_valid(
@@ -141,14 +169,20 @@ GRAFCETS = {
     "selection": selection,
     "conflict": conflict,
     "unstable": unstable,
+    "unstable_tail": unstable_tail,
     "edges": edges,
 }
 
 
 def project_state(
-    state: dict[str, Any], backmap: dict[str, Element], g: Grafcet, edge_inputs: tuple[str, ...]
+    state: dict[str, Any],
+    backmap: dict[str, Element],
+    g: Grafcet,
+    edge_inputs: tuple[str, ...],
+    unstable: bool = False,
 ) -> set[Proj]:
-    """Return the projections of an exported (SMV or GAL) stable state, expanding unknown inputs."""
+    """Return the projections of an exported (SMV or GAL) stable state, expanding unknown inputs;
+    ``unstable``: the state an unstable event leads to, which stands for its error sink."""
     active = frozenset(
         el.name for k, el in backmap.items() if el.kind == "step" and state[k] in (True, 1)
     )
@@ -157,7 +191,10 @@ def project_state(
         if el.kind == "internal":
             decl = g.variable_by_name[el.name]
             values.append((el.name, bool(state[k]) if decl.is_bool else int(state[k])))
-    err = {0: None, 1: "conflict", 2: "conflict", 3: "unstable"}[int(state.get("aux_err", 0))]
+    err = {0: None, 1: "conflict", 2: "conflict"}[int(state.get("aux_err", 0))]
+    if unstable:
+        assert err is None
+        err = "unstable"
     ident = {el.name: k for k, el in backmap.items() if el.kind == "input"}
     choices = []
     for i in edge_inputs:

@@ -28,6 +28,23 @@ GRAFCET_CTL = {
     "selection": ["EF conflict", "AG (n <= 1)", "EF (X2 & X3)", "AG (X4 -> EX X1)", "A[X1 U X4]"],
     "conflict": ["EF conflict", "AG !error", "EF (X4 & v)", "AG (conflict -> X0)", "EX conflict"],
     "unstable": ["EF unstable", "AG (unstable -> X1)", "EF X3", "AG !X2", "EX EX X3"],
+    "unstable_tail": [
+        "EF unstable",
+        "AG !error",
+        "EF conflict",
+        "AG (unstable -> X0)",
+        "EX unstable",
+        "AX !unstable",
+        "EF (X3 & m)",
+        "E[!unstable U X3]",
+        "A[!X3 U unstable]",
+        "EG !X3",
+        "AF X1",
+        "AG (unstable -> AX unstable)",
+        "EF (unstable & EX (unstable & m))",
+        "AG (error -> AG error)",
+        "EF (X1 & EX unstable)",
+    ],
     "edges": ["EF X2", "AG EF X1", "EX X2", "AG (X2 -> EX X1)", "E[X1 U X2]", "AG X1", "AX X2"],
 }
 

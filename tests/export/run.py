@@ -39,11 +39,19 @@ class SmvRun:
         self.seen, self.edges = explore(self.model, "aux_stable", forget, keep="aux_ev")
 
     def stable_projections(self) -> set[Proj]:
+        """Return the projections of the GRAFCET's states: the stable ones, and the states
+        standing for unstable sinks (``aux_unstable`` on a fair path)."""
         out: set[Proj] = set()
+        fair = FairCTL(self.seen, self.edges, self._label, self.model.fairness).fair
+        sink = ("var", "aux_unstable")
         for s in self.seen:
             d = dict(s)
             if d.pop(STABLE_MARK):
                 out |= project_state(d, self.export.backmap, self.target.grafcet, self.an.edges)
+            elif s in fair and self._label(s, sink):
+                out |= project_state(
+                    d, self.export.backmap, self.target.grafcet, self.an.edges, unstable=True
+                )
         return out
 
     def _label(self, node: Any, e: Any) -> bool:
@@ -132,11 +140,19 @@ class GalRun:
         self.prop = parse_prop(self.export.companions.get(".prop", "#\n"))
 
     def stable_projections(self) -> set[Proj]:
+        """Return the projections of the GRAFCET's states: the stable ones, and the states an
+        event leads to whose evolution never stabilises (they stand for unstable sinks)."""
         out: set[Proj] = set()
+        settles = FairCTL(self.seen, self.edges, lambda n, e: dict(n)["aux_st"] == 1)
+        stabilises = settles.eu(settles.nodes, settles.states(None))
         for s in self.seen:
             d = dict(s)
             if d["aux_st"] == 1:
                 out |= project_state(d, self.export.backmap, self.target.grafcet, self.an.edges)
+            elif d.get("aux_ev", 0) == 1 and s not in stabilises:
+                out |= project_state(
+                    d, self.export.backmap, self.target.grafcet, self.an.edges, unstable=True
+                )
         return out
 
     def verdicts(self) -> dict[str, bool]:

@@ -1,6 +1,7 @@
 """Parse and interpret the SMV subset grafcet2smv exports (tests only, never the real tools).
 
-Sections: VAR (boolean, lo..hi), DEFINE, ASSIGN (init/next), FAIRNESS/JUSTICE,
+Sections: VAR (boolean, lo..hi), DEFINE, ASSIGN (init/next), INVAR (a state that
+violates one is no state: a transition into it does not exist), FAIRNESS/JUSTICE,
 CTLSPEC/INVARSPEC NAME n := expr. Expressions: TRUE/FALSE, integers,
 ! & | -> <->, = != < <= > >=, + -, case/esac, {a, b} sets, and the CTL operators.
 Nondeterministic values ({FALSE, TRUE}) are kept as ``Unknown`` and split
@@ -22,6 +23,7 @@ start: "MODULE" "main" section*
        | "ASSIGN" assign*                          -> assign_section
        | FAIRKW expr                               -> fairness
        | "TRANS" expr                              -> trans
+       | "INVAR" expr                              -> invar
        | "CTLSPEC" "NAME" NAME ":=" expr ";"       -> ctlspec
        | "INVARSPEC" "NAME" NAME ":=" expr ";"     -> invarspec
 vardecl: NAME ":" vtype ";"
@@ -91,6 +93,7 @@ class SmvModel:
     nexts: dict[str, Any] = field(default_factory=dict)
     fairness: list[Any] = field(default_factory=list)
     trans: list[Any] = field(default_factory=list)  # TRANS constraints (read next())
+    invars: list[Any] = field(default_factory=list)  # INVAR constraints
     specs: list[tuple[str, str, Any]] = field(default_factory=list)  # (kind, name, expr)
 
 
@@ -114,6 +117,8 @@ class _Build(Transformer):
                 m.fairness.append(payload)
             elif kind == "trans":
                 m.trans.append(payload)
+            elif kind == "invar":
+                m.invars.append(payload)
             else:
                 m.specs.append(payload)
         return m
@@ -150,6 +155,9 @@ class _Build(Transformer):
 
     def trans(self, e: Any) -> tuple[str, Any]:
         return ("trans", e)
+
+    def invar(self, e: Any) -> tuple[str, Any]:
+        return ("invar", e)
 
     def next_ref(self, n: Any) -> tuple[str, str]:
         return ("next", str(n))
@@ -371,6 +379,15 @@ def successors(
         ]
 
 
+def concrete(state: dict[str, Any]) -> list[dict[str, Any]]:
+    """Return ``state`` with every unknown value fixed, in every way."""
+    parts = [state]
+    for k, v in state.items():
+        if isinstance(v, Unknown):
+            parts = [{**p, k: x} for p in parts for x in sorted(v.values, key=repr)]
+    return parts
+
+
 def freeze(state: dict[str, Any]) -> State:
     return tuple(sorted(state.items()))
 
@@ -401,8 +418,9 @@ def explore(
         pairs = [
             pair
             for st in split_all(
-                whole, model.fairness
-            )  # fairness constraints must be decided on nodes
+                whole, model.fairness + model.invars
+            )  # fairness constraints must be decided on nodes, INVAR keeps or drops them
+            if all(Evaluator(model, st).eval(c) for c in model.invars)
             for pair in evaluate_split(model, st, ("var", stable))
         ]
         for sub, is_stable in pairs:
@@ -414,11 +432,15 @@ def explore(
                 }
                 c[STABLE_MARK] = True
                 out.append(freeze(c))
-            else:
-                out.append(freeze({**sub, STABLE_MARK: False}))
+            else:  # in a cyclic model (aux_hu) a transient state is one situation under one
+                # input vector, its evolution deterministic (instability reads that): nothing
+                # in it stays unknown
+                for part in concrete(sub) if "aux_hu" in model.vars else [sub]:
+                    out.append(freeze({**part, STABLE_MARK: False}))
         return out
 
     todo = [c for s in initial_states(model) for c in canon(s)]
+    assert todo, "no initial state satisfies the INVARs"
     seen = set(todo)
     edges: dict[State, list[State]] = {}
     while todo:

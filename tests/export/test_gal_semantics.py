@@ -66,9 +66,23 @@ def test_grafcet_verdicts_agree(name: str) -> None:
     assert _compare(target, GRAFCET_CTL[name], "none") == len(GRAFCET_CTL[name])
 
 
-@pytest.mark.parametrize("name", ["conflict", "unstable", "selection"])
+@pytest.mark.parametrize("name", ["conflict", "selection"])
 def test_error_sinks_are_self_loops(name: str) -> None:
     run = GalRun(Target(GRAFCETS[name]()), [], "none")
     sinks = [s for s in run.seen if dict(s).get("aux_err", 0) != 0]
     assert sinks
     assert all(run.edges[s] == [s] for s in sinks)
+
+
+@pytest.mark.parametrize("name", ["unstable", "unstable_tail"])
+def test_instability_has_no_counter_and_no_sink(name: str) -> None:
+    """An unstable event's first state stands for its sink: from it no stable state is
+    reachable, and the model has neither a counter nor an error code."""
+    run = GalRun(Target(GRAFCETS[name]()), [], "none")
+    assert "aux_cnt" not in run.model.vars
+    assert ("aux_err" in run.model.vars) == (name == "unstable_tail")  # its conflict only
+    assert all(dict(s).get("aux_err", 0) in (0, 1) for s in run.seen)
+    ref = reference_projections(Target(GRAFCETS[name]()))
+    assert any(p[2] == "unstable" for p in ref)
+    unstable = {p for p in run.stable_projections() if p[2] == "unstable"}
+    assert unstable == {p for p in ref if p[2] == "unstable"}

@@ -2,16 +2,40 @@
 
 from __future__ import annotations
 
-from hypothesis import HealthCheck, event, given, settings
+import itertools
+
+from hypothesis import HealthCheck, event, find, given, settings
 from hypothesis import strategies as st
 
-from grafcet2smv.check.base import Target
+from grafcet2smv.check.base import Target, get_checker
+from grafcet2smv.check.verdict import Status
 from grafcet2smv.export.encoding import analyse
 from grafcet2smv.grafcet.expr import And, Const, Expr, Not, Or, Rising, StepVar, Var
 from grafcet2smv.grafcet.model import Grafcet, Step, StoredAction, Transition, VarDecl, VarKind
+from grafcet2smv.grafcet.semantics import UNSTABLE, event as grafcet_event
 from grafcet2smv.grafcet.validate import validate
 
+from .oracle import reachable
+from .queries import queries_for
 from .run import GalRun, SmvRun, reference_projections
+
+# formulas over the instability atoms, in every operator the relativisation rewrites
+CTL = [
+    "EF unstable",
+    "AG !error",
+    "EX unstable",
+    "AX !unstable",
+    "AG (unstable -> AX unstable)",
+    "AG (unstable -> EX unstable)",
+    "EF (X1 & EX unstable)",
+    "E[!unstable U X2]",
+    "A[!unstable U X2]",
+    "EG !unstable",
+    "AF (unstable | X2)",
+    "AG (X1 -> EF unstable)",
+    "EF (unstable & m)",
+    "AG EF X1",
+]
 
 STEPS = ["1", "2", "3", "4"]
 
@@ -81,3 +105,60 @@ def test_random_grafcet_exports_match_reference(g: Grafcet) -> None:
     event(f"error reached={any(p[2] for p in ref)}")
     assert SmvRun(target, [], "none").stable_projections() == ref
     assert GalRun(target, [], "none").stable_projections() == ref
+
+
+def cycles_off_start(g: Grafcet) -> bool:
+    """Return True if some reachable event of ``g`` is unstable through a cycle that does not
+    contain the situation the event starts from (the reference's revisited situation)."""
+    seen, _ = reachable(g)
+    names = [v.name for v in g.inputs]
+    for s in seen:
+        if s.error is not None:
+            continue
+        for values in itertools.product([False, True], repeat=len(names)):
+            last = dict(s.last_inputs) or None
+            out = grafcet_event(g, s.situation, dict(zip(names, values, strict=True)), last)
+            if out.error == UNSTABLE and out.firings[-1].after != s.situation:
+                return True
+    return False
+
+
+def _verdicts_agree(g: Grafcet) -> None:
+    target = Target(g)
+    qs = queries_for(target, None, CTL)
+    embedded = {
+        q.id: r.status is Status.HOLDS
+        for q, r in zip(qs, get_checker("embedded").check(target, qs, assumption="none"), strict=True)
+    }
+    for run in (SmvRun(target, qs, "none"), GalRun(target, qs, "none")):
+        mine = run.verdicts()
+        for p in run.export.properties:
+            assert mine[p.name] == embedded[p.query_id], (type(run).__name__, p.query_id)
+
+
+@settings(
+    max_examples=80,
+    deadline=None,
+    suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow],
+)
+@given(grafcets())
+def test_random_grafcet_verdicts_on_instability_match_embedded(g: Grafcet) -> None:
+    event(f"cyclic={analyse(g).cyclic} unstable off the start={cycles_off_start(g)}")
+    _verdicts_agree(g)
+
+
+def test_random_models_include_unstable_cycles_off_the_start() -> None:
+    """The generator reaches an unstable evolution whose cycle avoids its start situation;
+    the exports decide that model's instability properties like the embedded checker."""
+    g = find(
+        grafcets(),
+        cycles_off_start,
+        settings=settings(
+            max_examples=2000,
+            database=None,
+            suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow],
+        ),
+    )
+    assert analyse(g).cyclic
+    assert any(p[2] == "unstable" for p in reference_projections(Target(g)))
+    _verdicts_agree(g)
