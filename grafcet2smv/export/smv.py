@@ -39,7 +39,7 @@ from ..grafcet.expr import (
     Var,
 )
 from ..grafcet.model import Grafcet, VarKind
-from ..query import ERROR_CODE, STABLE_MARK, Query, Target, justice_for
+from ..query import ERROR_CODE, STABLE_MARK, UNSTABLE_SINK, Query, Target, justice_for
 from .base import COMPACT_REFUSAL, ENCODINGS, Element, Export, ExportedProperty
 from .encoding import (
     Analysis,
@@ -58,7 +58,7 @@ FLAGS = {
     "stable": STABLE_MARK,
     "error": "aux_error",
     "conflict": "aux_conflict",
-    "unstable": "aux_unstable",
+    "unstable": UNSTABLE_SINK,
 }
 
 

@@ -576,3 +576,40 @@ def test_lasso_whose_loop_starts_in_a_transient_state() -> None:
     # stable states cannot be told apart if NuSMV did not print aux_stable
     hidden = SmvTrace("", "", tuple(SmvState(s.label, {"x_1": True}) for s in raw.states))
     assert to_trace(hidden, bm, "counterexample") is None
+
+
+def test_trace_ends_at_the_state_standing_for_an_unstable_sink() -> None:
+    """A cyclic GRAFCET's export has no unstable sink: the state an unstable event leads to
+    (aux_unstable) stands for it, and the endless evolution after it is no GRAFCET state."""
+    from grafcet2smv.check.nusmv import SmvState, SmvTrace
+
+    bm = {
+        "x_1": El("step", "1"),
+        "x_2": El("step", "2"),
+        "i_a": El("input", "a"),
+        "aux_stable": El("aux", "stable state"),
+        "aux_unstable": El("flag", "unstable"),
+    }
+
+    def st(label: str, x1: bool, stable: bool, sink: bool, loop: bool = False) -> SmvState:
+        values = {"x_1": x1, "x_2": not x1, "i_a": True, "aux_stable": stable}
+        return SmvState(label, {**values, "aux_unstable": sink}, {}, loop)
+
+    states = (
+        st("1.1", True, True, False),
+        st("1.2", True, False, True),  # the event's first state, guessed unstable
+        st("1.3", False, False, False, loop=True),
+        st("1.4", True, False, False),
+        st("1.5", False, False, False),  # repeats 1.3: the evolution never stabilises
+    )
+    lasso = to_trace(SmvTrace("", "", states), bm, "counterexample")
+    assert lasso is not None
+    assert [(sorted(s.active), s.error) for s in lasso.states] == [
+        (["1"], None),
+        (["1"], "unstable"),
+        (["1"], "unstable"),
+    ]
+    assert lasso.loop_start == 1 and lasso.states[1].inputs == (("a", True),)
+    finite = to_trace(SmvTrace("", "", states[:2]), bm, "counterexample")
+    assert finite is not None and finite.loop_start is None
+    assert [s.error for s in finite.states] == [None, "unstable"]
