@@ -31,6 +31,7 @@ from ..grafcet.relation import Relation, derive
 from .base import Element
 from .names import Namer
 
+
 @dataclass(frozen=True)
 class Analysis:
     """Which errors a GRAFCET can produce and its edge inputs."""

@@ -128,7 +128,9 @@ def _verdicts_agree(g: Grafcet) -> None:
     qs = queries_for(target, None, CTL)
     embedded = {
         q.id: r.status is Status.HOLDS
-        for q, r in zip(qs, get_checker("embedded").check(target, qs, assumption="none"), strict=True)
+        for q, r in zip(
+            qs, get_checker("embedded").check(target, qs, assumption="none"), strict=True
+        )
     }
     for run in (SmvRun(target, qs, "none"), GalRun(target, qs, "none")):
         mine = run.verdicts()
