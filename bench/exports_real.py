@@ -2,14 +2,16 @@
 
 Never run by the tests: it needs NuSMV 2.5.4 (``--nusmv``) and its-reach/its-ctl
 (``--its DIR``) built outside the project. For each model it exports ``AG !error``,
-``AG !unstable``, ``AG !conflict`` and ``EF X<s>`` for every step (``--assume
-none``, ``--encoding micro``), runs the tools under ``timeout`` and
+``AG !unstable``, ``AG !conflict`` and ``EF X<s>`` for every step (or, with
+``--steps ag``, ``AG !X<s>``: a step is reachable iff it is violated; NuSMV checks
+it as an INVARSPEC, by forward reachability) (``--assume none``, ``--encoding
+micro``), runs the tools under ``timeout`` and
 ``/usr/bin/time`` (wall seconds, peak resident memory), reads their verdicts with
 the backends' own parsers, and compares them with the embedded checker's (given
 ``--embedded SECONDS``). The exported files stay in ``--out``.
 
 Run: .venv/bin/python bench/exports_real.py [--timeout 600] [--embedded 120]
-     [--tools smv,gal] [--out DIR] FILE.grafcet[:NAME=LO..HI,...] ...
+     [--tools smv,gal] [--steps ef|ag] [--out DIR] FILE.grafcet[:NAME=LO..HI,...] ...
 (ranges default to tests/data/agrafe/ranges.json for the AGRAFE corpus)
 """
 
@@ -27,6 +29,7 @@ from grafcet2smv.check.nusmv import read_output
 from grafcet2smv.check.runner import RunResult, run
 from grafcet2smv.check.verdict import Status
 from grafcet2smv.ctl import syntax as s
+from grafcet2smv.errors import ExportError, ModelError
 from grafcet2smv.export.gal import export_gal
 from grafcet2smv.export.smv import export_smv
 from grafcet2smv.grafcet.expr import StepVar
@@ -37,14 +40,20 @@ RANGES = Path("tests/data/agrafe/ranges.json")
 _TIME = re.compile(r"^BENCH (\S+) s (\d+) KB$", re.M)
 
 
-def queries(g_steps: list[str]) -> list[Query]:
-    """Return the exported properties: no error of each kind, then every step reachable."""
+def queries(g_steps: list[str], steps: str) -> list[Query]:
+    """Return the exported properties: no error of each kind, then every step reachable (EF X,
+    or its negation AG !X, which NuSMV decides by forward reachability: ``steps``)."""
     qs = [
         Query("no_error", s.AG(s.Not(s.Flag("error"))), "AG !error"),
         Query("no_unstable", s.AG(s.Not(s.Flag("unstable"))), "AG !unstable"),
         Query("no_conflict", s.AG(s.Not(s.Flag("conflict"))), "AG !conflict"),
     ]
-    qs += [Query(f"reach_{k}", s.EF(s.Pred(StepVar(n))), f"EF X{n}") for k, n in enumerate(g_steps)]
+    for k, n in enumerate(g_steps):
+        x = s.Pred(StepVar(n))
+        if steps == "ef":
+            qs.append(Query(f"reach_{k}", s.EF(x), f"EF X{n}"))
+        else:
+            qs.append(Query(f"never_{k}", s.AG(s.Not(x)), f"AG !X{n}"))
     return qs
 
 
@@ -68,7 +77,7 @@ def tally(verdicts: dict[str, Status]) -> str:
 def bench(path: str, ranges: list[str], args: argparse.Namespace) -> None:
     g = load_model(path, ranges).grafcet
     target = Target(g)
-    qs = queries([st.name for st in g.steps])
+    qs = queries([st.name for st in g.steps], args.steps)
     name = Path(path).name.split(".grafcet")[0]
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -126,9 +135,8 @@ def bench(path: str, ranges: list[str], args: argparse.Namespace) -> None:
     for q in qs[:3]:
         line = ", ".join(f"{k} {v[q.id].name if q.id in v else '-'}" for k, v in results.items())
         print(f"  {q.text}: {line}")
-    unreachable = [
-        q.text for q in qs[3:] if any(v.get(q.id) is Status.VIOLATED for v in results.values())
-    ]
+    bad = Status.VIOLATED if args.steps == "ef" else Status.HOLDS
+    unreachable = [q.text for q in qs[3:] if any(v.get(q.id) is bad for v in results.values())]
     print(f"  steps found unreachable: {', '.join(unreachable) or 'none'}")
 
 
@@ -138,6 +146,7 @@ def main() -> None:
     ap.add_argument("--timeout", type=float, default=600.0)
     ap.add_argument("--embedded", type=float, default=0.0)
     ap.add_argument("--tools", default="smv,gal")
+    ap.add_argument("--steps", choices=("ef", "ag"), default="ef")
     ap.add_argument("--nusmv", default="/opt/checkers/bin/NuSMV")
     ap.add_argument("--its", default="/opt/checkers/bin")
     ap.add_argument("--out", default="/tmp/exports_real")
@@ -146,7 +155,10 @@ def main() -> None:
     for spec in args.models:
         path, _, extra = spec.partition(":")
         ranges = extra.split(",") if extra else known.get(Path(path).name[: -len(".grafcet")], [])
-        bench(path, ranges, args)
+        try:
+            bench(path, ranges, args)
+        except (ModelError, ExportError) as exc:
+            print(f"== {Path(path).name}: refused: {exc}")
 
 
 if __name__ == "__main__":
