@@ -88,5 +88,4 @@ def needs_fairness(f: s.Formula) -> bool:
 STABLE_MARK = "aux_stable"  # SMV export: TRUE in the states of the Kripke structure (spec §3)
 EVENT_TRANSITION = "aux_event"  # GAL export: the transition that starts one external event
 ERROR_CODE = "aux_err"  # both exports: the error sink code, 0 while there is no error
-UNSTABLE_SINK = "aux_unstable"  # SMV export: TRUE in the state that stands for an unstable sink
 ERROR_CODES = {1: "conflict", 2: "range", 3: "unstable"}

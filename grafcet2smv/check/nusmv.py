@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..grafcet.collapse import Collapsed, collapse
-from ..query import STABLE_MARK, UNSTABLE_SINK, Query, Target
+from ..query import STABLE_MARK, Query, Target
 from .base import Availability, Capability
 from .external import ElementLike, PropertyLike, Value, event_states, trace_state
 from .runner import RunResult, locate, run
@@ -282,24 +282,12 @@ def stable_indices(trace: SmvTrace, backmap: Mapping[str, ElementLike]) -> list[
     initial state (docs/exports.md). A model without it (hand-written, one
     step per event) has only stable states. None: the marker is in the model
     but NuSMV did not print it, so stable states cannot be told apart.
-
-    In a cyclic GRAFCET the state an unstable event leads to (``aux_unstable``,
-    a guess that fairness confirms) stands for its error sink: it is kept, and
-    the trace ends there (what follows is the endless evolution, not a state
-    of the GRAFCET).
     """
     if STABLE_MARK not in backmap:
         return list(range(len(trace.states)))
     if not any(STABLE_MARK in st.values for st in trace.states):
         return None
-    keep: list[int] = []
-    for i, st in enumerate(trace.states):
-        if st.values.get(STABLE_MARK) is True:
-            keep.append(i)
-        elif st.values.get(UNSTABLE_SINK) is True:
-            keep.append(i)
-            break
-    return keep
+    return [i for i, st in enumerate(trace.states) if st.values.get(STABLE_MARK) is True]
 
 
 def to_trace(
@@ -336,9 +324,6 @@ def to_trace(
     loop = trace.loop_start
     if loop is None:
         return Trace(kind, tuple(states), None)
-    if trace.states[keep[-1]].values.get(UNSTABLE_SINK) is True and keep[-1] < loop:
-        # the loop is the endless evolution after the unstable sink: the sink's self-loop
-        return Trace(kind, (*states, states[-1]), len(states) - 1)
     loop_start = next((n for n, i in enumerate(keep) if i >= loop), None)
     if loop_start is None:
         return Trace(kind, tuple(states), None)  # cannot happen for a NuSMV lasso

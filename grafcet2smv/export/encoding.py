@@ -22,7 +22,7 @@ Errors are only encoded when the model can produce them:
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from ..grafcet.expr import Expr
 from ..grafcet.expr import variables as expr_variables
@@ -71,14 +71,19 @@ class ModelNames:
     bvar: dict[str, str]
     prop: dict[str, str]
     namer: Namer
+    mstep: dict[str, str] = field(default_factory=dict)  # SMV: the marked situation (cycles)
+    mvar: dict[str, str] = field(default_factory=dict)
 
     def aux(self, ident: str, what: str) -> str:
         """Return the auxiliary identifier ``ident`` recorded in the back-map."""
         return self.namer.reserve(ident, Element("aux", what))
 
 
-def model_names(g: Grafcet, an: Analysis, query_ids: list[str], with_copies: bool) -> ModelNames:
-    """Return the identifiers of every element of ``g`` and of the queries."""
+def model_names(
+    g: Grafcet, an: Analysis, query_ids: list[str], with_copies: bool, with_marks: bool = False
+) -> ModelNames:
+    """Return the identifiers of every element of ``g`` and of the queries (``with_marks``:
+    and of a copy of the situation, the SMV export's mark for instability)."""
     nm = Namer()
     reqs: list[tuple[str, str, Element]] = []
     reqs += [("x_", s.name, Element("step", s.name)) for s in g.steps]
@@ -94,6 +99,15 @@ def model_names(g: Grafcet, an: Analysis, query_ids: list[str], with_copies: boo
         ]
         reqs += [
             ("bv_", v.name, Element("aux", f"{v.name} at the start of the event"))
+            for v in g.internals
+        ]
+    if with_marks:
+        reqs += [
+            ("mx_", s.name, Element("aux", f"step {s.name} in the marked situation"))
+            for s in g.steps
+        ]
+        reqs += [
+            ("mv_", v.name, Element("aux", f"{v.name} in the marked situation"))
             for v in g.internals
         ]
     reqs += [("q_", q, Element("property", q)) for q in query_ids]
@@ -115,6 +129,8 @@ def model_names(g: Grafcet, an: Analysis, query_ids: list[str], with_copies: boo
         bvar=of("bv_", internals),
         prop=of("q_", query_ids),
         namer=nm,
+        mstep=of("mx_", steps),
+        mvar=of("mv_", internals),
     )
 
 
@@ -152,6 +168,7 @@ def declaration_order(
     for st in g.steps:
         put(n.step[st.name])
         put(n.bstep.get(st.name))
+        put(n.mstep.get(st.name))
         for t in g.downstream(st.name):
             if transition_ident is not None:
                 put(transition_ident.get(t.name))
@@ -163,6 +180,7 @@ def declaration_order(
             if variable is not None:
                 put(n.internal.get(variable))
                 put(n.bvar.get(variable))
+                put(n.mvar.get(variable))
     for ident in idents:
         put(ident)
     return order

@@ -39,7 +39,7 @@ from ..grafcet.expr import (
     Var,
 )
 from ..grafcet.model import Grafcet, VarKind
-from ..query import ERROR_CODE, STABLE_MARK, UNSTABLE_SINK, Query, Target, justice_for
+from ..query import ERROR_CODE, STABLE_MARK, Query, Target, justice_for
 from .base import COMPACT_REFUSAL, ENCODINGS, Element, Export, ExportedProperty
 from .encoding import (
     Analysis,
@@ -50,7 +50,7 @@ from .encoding import (
     output_definition,
 )
 from .names import comment
-from .relativise import SINK, invariant_body, reads_instability, relativise
+from .relativise import invariant_body, relativise
 from .templating import render
 
 FLAVOURS = ("nusmv", "nuxmv")
@@ -58,7 +58,7 @@ FLAGS = {
     "stable": STABLE_MARK,
     "error": "aux_error",
     "conflict": "aux_conflict",
-    "unstable": UNSTABLE_SINK,
+    "unstable": "aux_unstable",
 }
 
 
@@ -176,12 +176,8 @@ def event_runs(rel: relation.Relation) -> relation.AnyOf:
     )
 
 
-def smv_ctl(f: s.Formula, g: Grafcet, n: ModelNames, an: Analysis | None = None) -> str:
-    """Return a resolved (and relativised) CTL formula in NuSMV syntax; in a cyclic model
-    (``an``) the atom ``error`` is a sink's or the unstable state's."""
-    flags = dict(FLAGS)
-    if an is not None and an.cyclic:
-        flags["error"] = "(aux_error | aux_unstable)"
+def smv_ctl(f: s.Formula, g: Grafcet, n: ModelNames) -> str:
+    """Return a resolved (and relativised) CTL formula in NuSMV syntax."""
 
     def go(x: s.Formula) -> str:
         if isinstance(x, s.Bool):
@@ -189,7 +185,7 @@ def smv_ctl(f: s.Formula, g: Grafcet, n: ModelNames, an: Analysis | None = None)
         if isinstance(x, s.Pred):
             return smv_expr(x.expr, g, n)
         if isinstance(x, s.Flag):
-            return flags[x.kind]
+            return FLAGS[x.kind]
         if isinstance(x, s.Not):
             return f"!({go(x.arg)})"
         if isinstance(x, s.And | s.Or | s.Implies | s.Iff):
@@ -281,16 +277,24 @@ def _model(
     if rel.first:
         variables.append(("aux_first", "boolean", "the first micro-step of an event"))
         inits.append(("aux_first", "FALSE"))
-    if fair or an.cyclic:
+    events = any("aux_ev" in expr for expr, _ in fair)  # commands-finish reads the events
+    if events:
         variables.append(("aux_ev", "boolean", "this state was entered by an external event"))
         inits.append(("aux_ev", "FALSE"))
     if an.cyclic:
-        variables.append(
-            ("aux_hu", "boolean", "guess: this event's evolution never stabilises (unstable)")
-        )
-        inits.append(("aux_hu", "FALSE"))
-    if an.sinks:
-        variables.append(("aux_err", "0..2", "error sink: 0 none, 1 conflict, 2 range"))
+        why = "instability mark: 0 none, 1 this situation is the mark, 2 the mark is set"
+        variables.append(("aux_mark", "0..2", why))
+        inits.append(("aux_mark", "0"))
+        for st in g.steps:
+            why = comment(f"step {st.name} in the marked situation")
+            variables.append((n.mstep[st.name], "boolean", why))
+            inits.append((n.mstep[st.name], "FALSE"))
+        for v in g.internals:
+            why = comment(f"{v.name} in the marked situation")
+            variables.append((n.mvar[v.name], vtype(v.name), why))
+            inits.append((n.mvar[v.name], bottom(v.name)))
+    if an.errors:
+        variables.append(("aux_err", "0..3", "error sink: 0 none, 1 conflict, 2 range, 3 unstable"))
         inits.append(("aux_err", "0"))
         for st in g.steps:
             variables.append(
@@ -305,7 +309,7 @@ def _model(
 
     by_ident = {v[0]: v for v in variables}
     order = declaration_order(
-        g, n, list(by_ident), head=("aux_init", "aux_first", "aux_ev", "aux_hu", "aux_err")
+        g, n, list(by_ident), head=("aux_init", "aux_first", "aux_ev", "aux_mark", "aux_err")
     )
     variables = [by_ident[i] for i in order]
 
@@ -333,27 +337,14 @@ def _model(
             ("aux_event_action", term(event_runs(rel)), "a stored action on the event runs")
         )
         moving = "(aux_firing | aux_event_action)"
-    if not an.errors:
+    if an.errors:
+        defines.append(("aux_error", "(aux_err != 0)", "an error sink"))
+        defines.append(("aux_conflict", "(aux_err = 1 | aux_err = 2)", "conflict or range error"))
+        defines.append(("aux_unstable", "(aux_err = 3)", "unstable GRAFCET"))
+    else:
         note = "no error is possible in this GRAFCET (docs/exports.md)"
         for d in ("aux_error", "aux_conflict", "aux_unstable"):
             defines.append((d, "FALSE", note))
-    if an.sinks:
-        defines.append(("aux_error", "(aux_err != 0)", "an error sink (conflict or range)"))
-        defines.append(("aux_conflict", "(aux_err = 1 | aux_err = 2)", "conflict or range error"))
-    elif an.cyclic:
-        note = "no conflict or range error is possible in this GRAFCET (docs/exports.md)"
-        for d in ("aux_error", "aux_conflict"):
-            defines.append((d, "FALSE", note))
-    if an.cyclic:
-        defines.append(
-            (
-                "aux_unstable",
-                "(aux_ev & aux_hu)",
-                "an unstable event's first state, standing for its error sink (on fair paths)",
-            )
-        )
-    elif an.sinks:
-        defines.append(("aux_unstable", "FALSE", "no cycle: every evolution stabilises"))
     defines.append(
         (
             "aux_stable",
@@ -371,7 +362,7 @@ def _model(
             (n.output[o.name], " | ".join(parts) if parts else "FALSE", comment(f"output {o.name}"))
         )
 
-    if an.sinks:
+    if an.errors:
         errs: list[str] = []
         if an.conflict:
             clash = term(
@@ -385,6 +376,17 @@ def _model(
             out = term(relation.AnyOf(tuple(p.term for p in rel.ranges)))
             defines.append(("aux_range_now", out, "a stored action leaves its range"))
             errs.append("aux_range_now")
+        if an.cyclic:
+            same = [f"{n.mstep[st.name]} = {n.step[st.name]}" for st in g.steps]
+            same += [f"{n.mvar[v.name]} = {n.internal[v.name]}" for v in g.internals]
+            defines.append(
+                (
+                    "aux_unstable_now",
+                    f"(aux_mark = 2 & {' & '.join(same)})",
+                    "the evolution is back in the marked situation: it revisited one",
+                )
+            )
+            errs.append("aux_unstable_now")
         defines.append(
             ("aux_errnow", f"({' | '.join(errs)})", "this micro-step ends in an error sink")
         )
@@ -392,7 +394,7 @@ def _model(
     def case(branches: list[tuple[str, str]]) -> str:
         return "case " + " ".join(f"{c} : {v};" for c, v in branches) + " esac"
 
-    restore = an.sinks
+    restore = an.errors
     for r in rel.steps:
         x = n.step[r.step]
         br = (
@@ -422,14 +424,26 @@ def _model(
     nexts.append(("aux_init", "FALSE"))
     if rel.first:
         nexts.append(("aux_first", "aux_event"))
-    if fair or an.cyclic:
+    if events:
         nexts.append(("aux_ev", case([("aux_error", "aux_ev"), ("TRUE", "aux_event")])))
     if an.cyclic:
-        # the guess is taken at the event; INVAR forbids it in a stable state, so a wrong
-        # guess dies where its evolution stabilises, and fairness drops an unguessed loop
-        nexts.append(("aux_hu", case([("aux_event", "{FALSE, TRUE}"), ("TRUE", "aux_hu")])))
-    if an.sinks:
+        # a transient state not yet marked may become the mark (a free choice; never the
+        # first micro-step of an event, from which the reference does not count revisits);
+        # INVAR kills a mark whose evolution stabilises, so a stable state never holds one
+        branches = [("aux_stable", "0"), ("aux_errnow", "0"), ("aux_mark != 0", "2")]
+        branches += [("aux_first", "0")] if rel.first else []
+        nexts.append(("aux_mark", case([*branches, ("TRUE", "{0, 1}")])))
+        # a mark-1 state is transient (INVAR); the mark is cleared at a sink and at an event
+        take, keep = "aux_mark = 1 & !aux_errnow", "aux_mark = 2 & !aux_stable & !aux_errnow"
+        for st in g.steps:
+            x, m = n.step[st.name], n.mstep[st.name]
+            nexts.append((m, case([(take, x), (keep, m), ("TRUE", "FALSE")])))
+        for v in g.internals:
+            x, m = n.internal[v.name], n.mvar[v.name]
+            nexts.append((m, case([(take, x), (keep, m), ("TRUE", bottom(v.name))])))
+    if an.errors:
         kinds = [("aux_conflict_now", "1", an.conflict), ("aux_range_now", "2", an.range)]
+        kinds.append(("aux_unstable_now", "3", an.cyclic))
         br = [("aux_error", "aux_err"), ("aux_stable", "0")]
         br += [(k, v) for k, v, on in kinds if on] + [("TRUE", "0")]
         nexts.append(("aux_err", case(br)))
@@ -487,7 +501,7 @@ def export_smv(
     g = target.grafcet
     rel = relation.derive(g)
     an = analyse(g, rel)
-    n = model_names(g, an, [q.id for q in queries], with_copies=an.sinks)
+    n = model_names(g, an, [q.id for q in queries], with_copies=an.errors, with_marks=an.cyclic)
     if rel.first:
         n.aux("aux_first", "first micro-step of an event")
         n.aux("aux_event_action", "a stored action on the event runs")
@@ -502,36 +516,37 @@ def export_smv(
         n.aux(ident, what)
     for flag in ("error", "conflict", "unstable"):
         n.namer.reserve(FLAGS[flag], Element("flag", flag))
-    if an.sinks:
+    if an.errors:
         n.aux(ERROR_CODE, "error kind")
         n.aux("aux_errnow", "error in this micro-step")
-        for ident, on in (("aux_conflict_now", an.conflict), ("aux_range_now", an.range)):
+        for ident, on in (
+            ("aux_conflict_now", an.conflict),
+            ("aux_range_now", an.range),
+            ("aux_unstable_now", an.cyclic),
+        ):
             if on:
                 n.aux(ident, ident[4:].replace("_now", "") + " in this micro-step")
     if an.cyclic:
-        n.aux("aux_hu", "guess: the event's evolution never stabilises")
+        n.aux("aux_mark", "instability mark")
     justice = justice_for(target, assumption)
     fair: list[tuple[str, str]] = []
-    if justice or an.cyclic:
+    if justice:
         n.aux("aux_ev", "state entered by an external event")
-    # a path that ends in a guessed unstable loop stands for one that ends in its error
-    # sink: it is fair
-    err = ("aux_hu | " if an.cyclic else "") + ("aux_error | " if an.sinks else "")
-    for j in justice:
-        why = f"commands-finish: infinitely often, step {j.step} inactive or {j.input} (events)"
-        fair.append((f"{err}(aux_ev & (!{n.step[j.step]} | {n.input[j.input]}))", comment(why)))
-    if an.cyclic and not justice:
-        why = "infinitely often a state of the GRAFCET, or in an evolution guessed unstable"
-        fair.append((f"({STABLE_MARK} | aux_hu)", comment(why)))
+        err = "aux_error | " if an.errors else ""
+        for j in justice:
+            why = f"commands-finish: infinitely often, step {j.step} inactive or {j.input} (events)"
+            fair.append((f"{err}(aux_ev & (!{n.step[j.step]} | {n.input[j.input]}))", comment(why)))
+    elif an.cyclic:  # the constraints above already drop the evolutions that never end
+        why = "infinitely often a state of the GRAFCET (no endless evolution: a mark missed)"
+        fair.append((STABLE_MARK, comment(why)))
     props: list[ExportedProperty] = []
     specs: list[tuple[str, str, str, str]] = []
-    sink = SINK if an.cyclic else None
     for q in queries:
         body = invariant_body(q.formula)
-        if body is not None and not (an.cyclic and reads_instability(body)):
-            kind, text = "INVARSPEC", smv_ctl(s.Implies(s.Flag("stable"), body), g, n, an)
+        if body is not None:
+            kind, text = "INVARSPEC", smv_ctl(s.Implies(s.Flag("stable"), body), g, n)
         else:
-            kind, text = "CTLSPEC", smv_ctl(relativise(q.formula, sink=sink), g, n, an)
+            kind, text = "CTLSPEC", smv_ctl(relativise(q.formula), g, n)
         name = n.prop[q.id]
         specs.append((kind, name, text, comment(f"{q.id}: {q.text}")))
         props.append(ExportedProperty(q.id, name, text, kind, ""))
@@ -541,9 +556,10 @@ def export_smv(
         flavour=flavour,
         assumption=assumption if justice else "none",
         specs=specs,
-        sinks=an.sinks,
+        errors=an.errors,
         cyclic=an.cyclic,
-        invars=["!(aux_hu & aux_stable)"] if an.cyclic else [],
+        first=rel.first,
+        invars=["!(aux_stable & aux_mark != 0)"] if an.cyclic else [],
     )
     text = render("smv/model.smv.j2", context, templates)
     return Export(text, {}, dict(n.namer.backmap), tuple(props))

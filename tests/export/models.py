@@ -191,7 +191,7 @@ def project_state(
         if el.kind == "internal":
             decl = g.variable_by_name[el.name]
             values.append((el.name, bool(state[k]) if decl.is_bool else int(state[k])))
-    err = {0: None, 1: "conflict", 2: "conflict"}[int(state.get("aux_err", 0))]
+    err = {0: None, 1: "conflict", 2: "conflict", 3: "unstable"}[int(state.get("aux_err", 0))]
     if unstable:
         assert err is None
         err = "unstable"

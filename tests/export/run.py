@@ -39,19 +39,14 @@ class SmvRun:
         self.seen, self.edges = explore(self.model, "aux_stable", forget, keep="aux_ev")
 
     def stable_projections(self) -> set[Proj]:
-        """Return the projections of the GRAFCET's states: the stable ones, and the states
-        standing for unstable sinks (``aux_unstable`` on a fair path)."""
+        """Return the projections of the GRAFCET's states: the stable ones that have a fair
+        path (a mark whose evolution stabilises dies before it: INVAR)."""
         out: set[Proj] = set()
-        fair = FairCTL(self.seen, self.edges, self._label, self.model.fairness).fair
-        sink = ("var", "aux_unstable")
         for s in self.seen:
             d = dict(s)
             if d.pop(STABLE_MARK):
+                assert d.get("aux_mark", 0) == 0, "a stable state holds no mark"
                 out |= project_state(d, self.export.backmap, self.target.grafcet, self.an.edges)
-            elif s in fair and self._label(s, sink):
-                out |= project_state(
-                    d, self.export.backmap, self.target.grafcet, self.an.edges, unstable=True
-                )
         return out
 
     def _label(self, node: Any, e: Any) -> bool:

@@ -432,11 +432,8 @@ def explore(
                 }
                 c[STABLE_MARK] = True
                 out.append(freeze(c))
-            else:  # in a cyclic model (aux_hu) a transient state is one situation under one
-                # input vector, its evolution deterministic (instability reads that): nothing
-                # in it stays unknown
-                for part in concrete(sub) if "aux_hu" in model.vars else [sub]:
-                    out.append(freeze({**part, STABLE_MARK: False}))
+            else:
+                out.append(freeze({**sub, STABLE_MARK: False}))
         return out
 
     todo = [c for s in initial_states(model) for c in canon(s)]

@@ -28,7 +28,7 @@ def test_grafcet_stable_states_equal_reference(name: str) -> None:
         assert any(p[2] is not None for p in ref), "the model must reach an error sink"
 
 
-@pytest.mark.parametrize("name", ["conflict", "selection"])
+@pytest.mark.parametrize("name", ["conflict", "unstable", "unstable_tail", "selection"])
 def test_error_sinks_are_self_loops(name: str) -> None:
     run = SmvRun(Target(GRAFCETS[name]()), [], "none")
     sinks = [s for s in run.seen if dict(s).get("aux_err", 0) != 0]
@@ -37,22 +37,21 @@ def test_error_sinks_are_self_loops(name: str) -> None:
 
 
 @pytest.mark.parametrize("name", ["unstable", "unstable_tail"])
-def test_instability_is_a_guess_checked_by_fairness(name: str) -> None:
-    """No counter: an event guesses aux_hu; a wrong guess dies where its evolution
-    stabilises (INVAR), and from a fair guessed state no stable state is reachable."""
+def test_instability_is_a_mark_not_a_counter(name: str) -> None:
+    """No counter: a transient state may become the mark; only an evolution back in its
+    marked situation reaches the unstable sink, a mark whose evolution stabilises dies
+    there (INVAR), and fairness drops the evolutions that never end."""
     from .ctl_explicit import FairCTL
 
     run = SmvRun(Target(GRAFCETS[name]()), [], "none")
-    assert "aux_cnt" not in run.model.vars
-    assert ("aux_err" in run.model.vars) == (name == "unstable_tail")  # its conflict only
-    assert all(dict(s).get("aux_err", 0) in (0, 1) for s in run.seen)
+    assert "aux_cnt" not in run.model.vars and "aux_mark" in run.model.vars
+    assert run.model.fairness == [("var", STABLE_MARK.replace("__stable__", "aux_stable"))]
     ctl = FairCTL(run.seen, run.edges, run._label, run.model.fairness)
-    guessed = {s for s in run.seen if dict(s)["aux_hu"] is True}
-    dead = {s for s in guessed if not run.edges[s]}
-    if name == "unstable_tail":  # in "unstable" every event that fires is unstable
-        assert dead, "some guess is wrong: its evolution stabilises, and the path dies"
-    assert not any(dict(s)[STABLE_MARK] for s in guessed)
-    sinks = {s for s in guessed & ctl.fair if run._label(s, ("var", "aux_unstable"))}
-    assert sinks
-    stable = ctl.states(("var", "aux_stable"))
-    assert not (ctl.eu(ctl.nodes, stable) & sinks), "a fair guessed evolution never stabilises"
+    sinks = {s for s in run.seen if dict(s).get("aux_err") == 3}
+    assert sinks and sinks <= ctl.fair
+    marked = {s for s in run.seen if dict(s)["aux_mark"] != 0}
+    assert marked and not any(dict(s)[STABLE_MARK] for s in marked)
+    transient = frozenset(s for s in run.seen if not dict(s)[STABLE_MARK])
+    unfair = FairCTL(run.seen, run.edges, run._label)
+    assert unfair.eg(transient), "an evolution can go on for ever (the mark missed)"
+    assert not ctl.eg(transient), "but no such path is fair"
