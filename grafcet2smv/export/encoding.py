@@ -14,9 +14,9 @@ Errors are only encoded when the model can produce them:
   a situation. With a cycle an evolution may revisit one; being deterministic
   (the inputs stay latched), it then cycles for ever, and it revisits one
   exactly when it never stabilises (finitely many situations). The encodings
-  need no counter for this: instability is "this event's evolution never
-  reaches a stable state", a CTL condition (GAL: ``EG`` of "not stable") or a
-  guess that fairness checks (SMV), see docs/exports.md.
+  need no counter for this: the SMV export marks a guessed situation and
+  detects the return to it, the GAL export reads "this event's evolution never
+  reaches a stable state" as ``EG`` of "not stable" (docs/exports.md).
 """
 
 from __future__ import annotations
@@ -55,6 +55,43 @@ def analyse(g: Grafcet, rel: Relation | None = None) -> Analysis:
     """Return the error capabilities and edge inputs of ``g`` (from its relation)."""
     rel = derive(g) if rel is None else rel
     return Analysis(bool(rel.conflicts or rel.clashes), bool(rel.ranges), rel.cyclic, rel.edges)
+
+
+def feedback_transitions(g: Grafcet) -> frozenset[str]:
+    """Return transitions that meet every cycle of the step graph (a feedback set).
+
+    Steps are ranked in reverse DFS postorder (a topological order where the
+    graph is acyclic); a transition with an arc ``s -> s'`` (``s`` upstream,
+    ``s'`` downstream) that does not go up in rank is in the set, and the arcs
+    left all go up, so they have no cycle. An evolution that cycles fires, over
+    one turn, transitions whose arcs hold a cycle (each step a firing leaves is
+    entered again by a firing of the turn, from an upstream step of its own), so
+    every turn fires one of these: the SMV export marks only states that do.
+    """
+    succ: dict[str, list[str]] = {s.name: [] for s in g.steps}
+    for tr in g.transitions:
+        for a in tr.pre:
+            succ[a].extend(tr.post)
+    post: list[str] = []
+    seen: set[str] = set()
+    for root in [s.name for s in g.steps if s.initial] + [s.name for s in g.steps]:
+        if root in seen:
+            continue
+        seen.add(root)
+        stack = [(root, iter(succ[root]))]
+        while stack:
+            node, it = stack[-1]
+            nxt = next((x for x in it if x not in seen), None)
+            if nxt is None:
+                post.append(node)
+                stack.pop()
+            else:
+                seen.add(nxt)
+                stack.append((nxt, iter(succ[nxt])))
+    rank = {s: k for k, s in enumerate(reversed(post))}
+    return frozenset(
+        tr.name for tr in g.transitions if any(rank[b] <= rank[a] for a in tr.pre for b in tr.post)
+    )
 
 
 @dataclass(frozen=True)

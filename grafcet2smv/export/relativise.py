@@ -14,7 +14,7 @@ from a stable state correspond one to one to the GRAFCET's paths, and
 Atoms are only read at stable states. ``STABLE`` stands for ``S``.
 
 With a cyclic step graph an evolution may never stabilise (spec §2.4: the
-error "unstable"). The encodings then have no counter and no sink for it: the
+error "unstable"). The GAL export has no counter and no sink for it: the
 state an unstable event leads to, ``U`` (``sink``), stands for the GRAFCET's
 error sink. It still holds the situation the event started from, and from it
 the tool only runs the transient loop, which meets no observable state again.

@@ -46,6 +46,7 @@ from .encoding import (
     ModelNames,
     analyse,
     declaration_order,
+    feedback_transitions,
     model_names,
     output_definition,
 )
@@ -331,6 +332,16 @@ def _model(
             )
         )
     defines.append(("aux_firing", term(rel.firable), "some transition is firable"))
+    if an.cyclic:
+        back = feedback_transitions(g)
+        closing = [n.trans[t.name] for t in g.transitions if t.name in back]
+        defines.append(
+            (
+                "aux_closing",
+                "(" + " | ".join(closing) + ")",
+                "a transition of the feedback set fires: every turn of a cycle has one",
+            )
+        )
     moving = "aux_firing"
     if rel.first:
         defines.append(
@@ -528,6 +539,7 @@ def export_smv(
                 n.aux(ident, ident[4:].replace("_now", "") + " in this micro-step")
     if an.cyclic:
         n.aux("aux_mark", "instability mark")
+        n.aux("aux_closing", "a feedback transition fires")
     justice = justice_for(target, assumption)
     fair: list[tuple[str, str]] = []
     if justice:
@@ -559,7 +571,9 @@ def export_smv(
         errors=an.errors,
         cyclic=an.cyclic,
         first=rel.first,
-        invars=["!(aux_stable & aux_mark != 0)"] if an.cyclic else [],
+        invars=["!(aux_stable & aux_mark != 0)", "!(aux_mark = 1 & !aux_closing)"]
+        if an.cyclic
+        else [],
     )
     text = render("smv/model.smv.j2", context, templates)
     return Export(text, {}, dict(n.namer.backmap), tuple(props))
