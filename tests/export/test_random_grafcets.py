@@ -164,3 +164,22 @@ def test_random_models_include_unstable_cycles_off_the_start() -> None:
     assert analyse(g).cyclic
     assert any(p[2] == "unstable" for p in reference_projections(Target(g)))
     _verdicts_agree(g)
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.filter_too_much])
+@given(grafcets())
+def test_feedback_transitions_meet_every_cycle(g: Grafcet) -> None:
+    """Without the feedback transitions the step graph has no cycle (the SMV mark needs one
+    of them in every turn of a cycle), and an acyclic graph has none."""
+    import networkx as nx
+
+    from grafcet2smv.export.encoding import feedback_transitions
+
+    back = feedback_transitions(g)
+    arcs = nx.DiGraph()
+    arcs.add_nodes_from(s.name for s in g.steps)
+    arcs.add_edges_from(
+        (a, b) for t in g.transitions if t.name not in back for a in t.pre for b in t.post
+    )
+    assert nx.is_directed_acyclic_graph(arcs)
+    assert bool(back) == analyse(g).cyclic
