@@ -438,14 +438,17 @@ def _model(
     if events:
         nexts.append(("aux_ev", case([("aux_error", "aux_ev"), ("TRUE", "aux_event")])))
     if an.cyclic:
-        # a transient state not yet marked may become the mark (a free choice; never the
-        # first micro-step of an event, from which the reference does not count revisits);
-        # INVAR kills a mark whose evolution stabilises, so a stable state never holds one
+        # the successor of a transient state not yet marked may become the mark (a free
+        # choice; so never the state an event leads to, which with stored actions on events
+        # runs the first micro-step, before the reference counts revisits); INVAR kills a
+        # mark whose evolution stabilises (no stable state holds one) or where no feedback
+        # transition fires
         branches = [("aux_stable", "0"), ("aux_errnow", "0"), ("aux_mark != 0", "2")]
-        branches += [("aux_first", "0")] if rel.first else []
         nexts.append(("aux_mark", case([*branches, ("TRUE", "{0, 1}")])))
-        # a mark-1 state is transient (INVAR); the mark is cleared at a sink and at an event
-        take, keep = "aux_mark = 1 & !aux_errnow", "aux_mark = 2 & !aux_stable & !aux_errnow"
+        # a marked state is transient (INVAR); the copy is cleared after the mark (an event
+        # or a sink: the first state of a sink may still hold it, the next one does not —
+        # reading aux_errnow here would double the size of the transition relation)
+        take, keep = "aux_mark = 1", "aux_mark = 2"
         for st in g.steps:
             x, m = n.step[st.name], n.mstep[st.name]
             nexts.append((m, case([(take, x), (keep, m), ("TRUE", "FALSE")])))

@@ -30,10 +30,19 @@ def test_grafcet_stable_states_equal_reference(name: str) -> None:
 
 @pytest.mark.parametrize("name", ["conflict", "unstable", "unstable_tail", "selection"])
 def test_error_sinks_are_self_loops(name: str) -> None:
+    """A sink has one successor; it is itself, or (an unstable sink entered with the mark's
+    copy still set) the same GRAFCET state with the copy cleared, which loops."""
     run = SmvRun(Target(GRAFCETS[name]()), [], "none")
     sinks = [s for s in run.seen if dict(s).get("aux_err", 0) != 0]
     assert sinks
-    assert all(run.edges[s] == [s] for s in sinks)
+
+    def plain(s: object) -> dict[str, object]:
+        return {k: v for k, v in dict(s).items() if not k.startswith("mx_") and k[:3] != "mv_"}  # type: ignore[call-overload]
+
+    for s in sinks:
+        (nxt,) = run.edges[s]
+        assert plain(nxt) == plain(s) and run.edges[nxt] == [nxt]
+        assert nxt == s or name in ("unstable", "unstable_tail")
 
 
 @pytest.mark.parametrize("name", ["unstable", "unstable_tail"])
