@@ -11,18 +11,19 @@ Errors are only encoded when the model can produce them:
   firing always removes its lowest-ranked (topological order) upstream step and
   adds only higher-ranked steps, so the set of active steps strictly decreases
   in the lexicographic order of ranks and a transient evolution never revisits
-  a situation. With a cycle, an evolution that has fired N times, N being the
-  number of situations (2^|steps| x the internal variables' domains), has
-  visited N + 1 situations and so (pigeonhole) revisits one: being
-  deterministic, it cycles forever. The micro-step counter is bounded by N.
+  a situation. With a cycle an evolution may revisit one; being deterministic
+  (the inputs stay latched), it then cycles for ever, and it revisits one
+  exactly when it never stabilises (finitely many situations). The encodings
+  need no counter for this: the SMV export marks a guessed situation and
+  detects the return to it, the GAL export reads "this event's evolution never
+  reaches a stable state" as ``EG`` of "not stable" (docs/exports.md).
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
-from ..errors import ExportError
 from ..grafcet.expr import Expr
 from ..grafcet.expr import variables as expr_variables
 from ..grafcet.model import Grafcet
@@ -30,39 +31,66 @@ from ..grafcet.relation import Relation, derive
 from .base import Element
 from .names import Namer
 
-MAX_BOUND = 2**31 - 2
-
 
 @dataclass(frozen=True)
 class Analysis:
-    """Which errors a GRAFCET can produce, its micro-step bound and its edge inputs."""
+    """Which errors a GRAFCET can produce and its edge inputs."""
 
     conflict: bool
     range: bool
-    cyclic: bool
-    bound: int  # micro-step counter bound (0 when not cyclic)
+    cyclic: bool  # an evolution may never stabilise
     edges: tuple[str, ...]  # inputs whose previous value is needed
 
     @property
+    def sinks(self) -> bool:
+        """Return True if the model has error sinks (conflict, range): ``aux_err`` and copies."""
+        return self.conflict or self.range
+
+    @property
     def errors(self) -> bool:
-        return self.conflict or self.range or self.cyclic
+        return self.sinks or self.cyclic
 
 
 def analyse(g: Grafcet, rel: Relation | None = None) -> Analysis:
-    """Return the error capabilities, bound and edge inputs of ``g`` (from its relation)."""
+    """Return the error capabilities and edge inputs of ``g`` (from its relation)."""
     rel = derive(g) if rel is None else rel
-    bound = 0
-    if rel.cyclic:
-        if rel.situations > MAX_BOUND:
-            raise ExportError(
-                f"GRAFCET {g.name!r} has a cyclic step graph and {len(g.steps)} steps: the safe"
-                " micro-step bound (number of situations) exceeds 2^31; not exported"
-            )
-        # the first micro-step of an event (stored actions on events) comes before the
-        # search for stability
-        bound = rel.situations + int(rel.first)
-    return Analysis(
-        bool(rel.conflicts or rel.clashes), bool(rel.ranges), rel.cyclic, bound, rel.edges
+    return Analysis(bool(rel.conflicts or rel.clashes), bool(rel.ranges), rel.cyclic, rel.edges)
+
+
+def feedback_transitions(g: Grafcet) -> frozenset[str]:
+    """Return transitions that meet every cycle of the step graph (a feedback set).
+
+    Steps are ranked in reverse DFS postorder (a topological order where the
+    graph is acyclic); a transition with an arc ``s -> s'`` (``s`` upstream,
+    ``s'`` downstream) that does not go up in rank is in the set, and the arcs
+    left all go up, so they have no cycle. An evolution that cycles fires, over
+    one turn, transitions whose arcs hold a cycle (each step a firing leaves is
+    entered again by a firing of the turn, from an upstream step of its own), so
+    every turn fires one of these: the SMV export marks only states that do.
+    """
+    succ: dict[str, list[str]] = {s.name: [] for s in g.steps}
+    for tr in g.transitions:
+        for a in tr.pre:
+            succ[a].extend(tr.post)
+    post: list[str] = []
+    seen: set[str] = set()
+    for root in [s.name for s in g.steps if s.initial] + [s.name for s in g.steps]:
+        if root in seen:
+            continue
+        seen.add(root)
+        stack = [(root, iter(succ[root]))]
+        while stack:
+            node, it = stack[-1]
+            nxt = next((x for x in it if x not in seen), None)
+            if nxt is None:
+                post.append(node)
+                stack.pop()
+            else:
+                seen.add(nxt)
+                stack.append((nxt, iter(succ[nxt])))
+    rank = {s: k for k, s in enumerate(reversed(post))}
+    return frozenset(
+        tr.name for tr in g.transitions if any(rank[b] <= rank[a] for a in tr.pre for b in tr.post)
     )
 
 
@@ -80,14 +108,19 @@ class ModelNames:
     bvar: dict[str, str]
     prop: dict[str, str]
     namer: Namer
+    mstep: dict[str, str] = field(default_factory=dict)  # SMV: the marked situation (cycles)
+    mvar: dict[str, str] = field(default_factory=dict)
 
     def aux(self, ident: str, what: str) -> str:
         """Return the auxiliary identifier ``ident`` recorded in the back-map."""
         return self.namer.reserve(ident, Element("aux", what))
 
 
-def model_names(g: Grafcet, an: Analysis, query_ids: list[str], with_copies: bool) -> ModelNames:
-    """Return the identifiers of every element of ``g`` and of the queries."""
+def model_names(
+    g: Grafcet, an: Analysis, query_ids: list[str], with_copies: bool, with_marks: bool = False
+) -> ModelNames:
+    """Return the identifiers of every element of ``g`` and of the queries (``with_marks``:
+    and of a copy of the situation, the SMV export's mark for instability)."""
     nm = Namer()
     reqs: list[tuple[str, str, Element]] = []
     reqs += [("x_", s.name, Element("step", s.name)) for s in g.steps]
@@ -103,6 +136,15 @@ def model_names(g: Grafcet, an: Analysis, query_ids: list[str], with_copies: boo
         ]
         reqs += [
             ("bv_", v.name, Element("aux", f"{v.name} at the start of the event"))
+            for v in g.internals
+        ]
+    if with_marks:
+        reqs += [
+            ("mx_", s.name, Element("aux", f"step {s.name} in the marked situation"))
+            for s in g.steps
+        ]
+        reqs += [
+            ("mv_", v.name, Element("aux", f"{v.name} in the marked situation"))
             for v in g.internals
         ]
     reqs += [("q_", q, Element("property", q)) for q in query_ids]
@@ -124,6 +166,8 @@ def model_names(g: Grafcet, an: Analysis, query_ids: list[str], with_copies: boo
         bvar=of("bv_", internals),
         prop=of("q_", query_ids),
         namer=nm,
+        mstep=of("mx_", steps),
+        mvar=of("mv_", internals),
     )
 
 
@@ -161,6 +205,7 @@ def declaration_order(
     for st in g.steps:
         put(n.step[st.name])
         put(n.bstep.get(st.name))
+        put(n.mstep.get(st.name))
         for t in g.downstream(st.name):
             if transition_ident is not None:
                 put(transition_ident.get(t.name))
@@ -172,6 +217,7 @@ def declaration_order(
             if variable is not None:
                 put(n.internal.get(variable))
                 put(n.bvar.get(variable))
+                put(n.mvar.get(variable))
     for ident in idents:
         put(ident)
     return order

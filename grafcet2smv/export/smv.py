@@ -47,6 +47,7 @@ from .encoding import (
     ModelNames,
     analyse,
     declaration_order,
+    feedback_transitions,
     model_names,
     output_definition,
 )
@@ -278,9 +279,22 @@ def _model(
     if rel.first:
         variables.append(("aux_first", "boolean", "the first micro-step of an event"))
         inits.append(("aux_first", "FALSE"))
-    if fair:
+    events = any("aux_ev" in expr for expr, _ in fair)  # commands-finish reads the events
+    if events:
         variables.append(("aux_ev", "boolean", "this state was entered by an external event"))
         inits.append(("aux_ev", "FALSE"))
+    if an.cyclic:
+        why = "instability mark: 0 none, 1 this situation is the mark, 2 the mark is set"
+        variables.append(("aux_mark", "0..2", why))
+        inits.append(("aux_mark", "0"))
+        for st in g.steps:
+            why = comment(f"step {st.name} in the marked situation")
+            variables.append((n.mstep[st.name], "boolean", why))
+            inits.append((n.mstep[st.name], "FALSE"))
+        for v in g.internals:
+            why = comment(f"{v.name} in the marked situation")
+            variables.append((n.mvar[v.name], vtype(v.name), why))
+            inits.append((n.mvar[v.name], bottom(v.name)))
     if an.errors:
         variables.append(("aux_err", "0..3", "error sink: 0 none, 1 conflict, 2 range, 3 unstable"))
         inits.append(("aux_err", "0"))
@@ -294,15 +308,10 @@ def _model(
                 (n.bvar[v.name], vtype(v.name), comment(f"{v.name} when the event started"))
             )
             inits.append((n.bvar[v.name], lit(v.init)))
-    if an.cyclic:
-        variables.append(
-            ("aux_cnt", f"0..{an.bound}", "micro-steps of this event (instability bound)")
-        )
-        inits.append(("aux_cnt", "0"))
 
     by_ident = {v[0]: v for v in variables}
     order = declaration_order(
-        g, n, list(by_ident), head=("aux_init", "aux_first", "aux_ev", "aux_err", "aux_cnt")
+        g, n, list(by_ident), head=("aux_init", "aux_first", "aux_ev", "aux_mark", "aux_err")
     )
     variables = [by_ident[i] for i in order]
 
@@ -324,6 +333,16 @@ def _model(
             )
         )
     defines.append(("aux_firing", term(rel.firable), "some transition is firable"))
+    if an.cyclic:
+        back = feedback_transitions(g)
+        closing = [n.trans[t.name] for t in g.transitions if t.name in back]
+        defines.append(
+            (
+                "aux_closing",
+                "(" + " | ".join(closing) + ")",
+                "a transition of the feedback set fires: every turn of a cycle has one",
+            )
+        )
     moving = "aux_firing"
     if rel.first:
         defines.append(
@@ -373,11 +392,13 @@ def _model(
             defines.append(("aux_range_now", out, "a stored action leaves its range"))
             errs.append("aux_range_now")
         if an.cyclic:
+            same = [f"{n.mstep[st.name]} = {n.step[st.name]}" for st in g.steps]
+            same += [f"{n.mvar[v.name]} = {n.internal[v.name]}" for v in g.internals]
             defines.append(
                 (
                     "aux_unstable_now",
-                    f"(aux_cnt = {an.bound})",
-                    "the evolution revisited a situation",
+                    f"(aux_mark = 2 & {' & '.join(same)})",
+                    "the evolution is back in the marked situation: it revisited one",
                 )
             )
             errs.append("aux_unstable_now")
@@ -418,8 +439,26 @@ def _model(
     nexts.append(("aux_init", "FALSE"))
     if rel.first:
         nexts.append(("aux_first", "aux_event"))
-    if fair:
+    if events:
         nexts.append(("aux_ev", case([("aux_error", "aux_ev"), ("TRUE", "aux_event")])))
+    if an.cyclic:
+        # the successor of a transient state not yet marked may become the mark (a free
+        # choice; so never the state an event leads to, which with stored actions on events
+        # runs the first micro-step, before the reference counts revisits); INVAR kills a
+        # mark whose evolution stabilises (no stable state holds one) or where no feedback
+        # transition fires
+        branches = [("aux_stable", "0"), ("aux_errnow", "0"), ("aux_mark != 0", "2")]
+        nexts.append(("aux_mark", case([*branches, ("TRUE", "{0, 1}")])))
+        # a marked state is transient (INVAR); the copy is cleared after the mark (an event
+        # or a sink: the first state of a sink may still hold it, the next one does not —
+        # reading aux_errnow here would double the size of the transition relation)
+        take, keep = "aux_mark = 1", "aux_mark = 2"
+        for st in g.steps:
+            x, m = n.step[st.name], n.mstep[st.name]
+            nexts.append((m, case([(take, x), (keep, m), ("TRUE", "FALSE")])))
+        for v in g.internals:
+            x, m = n.internal[v.name], n.mvar[v.name]
+            nexts.append((m, case([(take, x), (keep, m), ("TRUE", bottom(v.name))])))
     if an.errors:
         kinds = [("aux_conflict_now", "1", an.conflict), ("aux_range_now", "2", an.range)]
         kinds.append(("aux_unstable_now", "3", an.cyclic))
@@ -440,20 +479,6 @@ def _model(
                     case([("aux_event", n.internal[v.name]), ("TRUE", n.bvar[v.name])]),
                 )
             )
-    if an.cyclic:
-        nexts.append(
-            (
-                "aux_cnt",
-                case(
-                    [
-                        ("aux_error", "aux_cnt"),
-                        ("aux_stable", "0"),
-                        (f"aux_cnt < {an.bound}", "aux_cnt + 1"),
-                        ("TRUE", "aux_cnt"),
-                    ]
-                ),
-            )
-        )
     keyword = "JUSTICE" if flavour == "nuxmv" else "FAIRNESS"
     fairness = [(keyword, expr, why) for expr, why in fair]
     return {
@@ -494,7 +519,7 @@ def export_smv(
     g = target.grafcet
     rel = relation.derive(g)
     an = analyse(g, rel)
-    n = model_names(g, an, [q.id for q in queries], with_copies=an.errors)
+    n = model_names(g, an, [q.id for q in queries], with_copies=an.errors, with_marks=an.cyclic)
     if rel.first:
         n.aux("aux_first", "first micro-step of an event")
         n.aux("aux_event_action", "a stored action on the event runs")
@@ -520,7 +545,8 @@ def export_smv(
             if on:
                 n.aux(ident, ident[4:].replace("_now", "") + " in this micro-step")
     if an.cyclic:
-        n.aux("aux_cnt", "micro-step counter")
+        n.aux("aux_mark", "instability mark")
+        n.aux("aux_closing", "a feedback transition fires")
     justice = justice_for(target, assumption)
     fair: list[tuple[str, str]] = []
     if justice:
@@ -529,6 +555,9 @@ def export_smv(
         for j in justice:
             why = f"commands-finish: infinitely often, step {j.step} inactive or {j.input} (events)"
             fair.append((f"{err}(aux_ev & (!{n.step[j.step]} | {n.input[j.input]}))", comment(why)))
+    elif an.cyclic:  # the constraints above already drop the evolutions that never end
+        why = "infinitely often a state of the GRAFCET (no endless evolution: a mark missed)"
+        fair.append((STABLE_MARK, comment(why)))
     props: list[ExportedProperty] = []
     refused: list[ExportedProperty] = []
     specs: list[tuple[str, str, str, str]] = []
@@ -552,8 +581,11 @@ def export_smv(
         assumption=assumption if justice else "none",
         specs=specs,
         errors=an.errors,
-        bound=an.bound,
+        cyclic=an.cyclic,
         first=rel.first,
+        invars=["!(aux_stable & aux_mark != 0)", "!(aux_mark = 1 & !aux_closing)"]
+        if an.cyclic
+        else [],
     )
     text = render("smv/model.smv.j2", context, templates)
     return Export(text, {}, dict(n.namer.backmap), tuple(props + refused))

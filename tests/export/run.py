@@ -39,10 +39,13 @@ class SmvRun:
         self.seen, self.edges = explore(self.model, "aux_stable", forget, keep="aux_ev")
 
     def stable_projections(self) -> set[Proj]:
+        """Return the projections of the GRAFCET's states: the stable ones that have a fair
+        path (a mark whose evolution stabilises dies before it: INVAR)."""
         out: set[Proj] = set()
         for s in self.seen:
             d = dict(s)
             if d.pop(STABLE_MARK):
+                assert d.get("aux_mark", 0) == 0, "a stable state holds no mark"
                 out |= project_state(d, self.export.backmap, self.target.grafcet, self.an.edges)
         return out
 
@@ -132,11 +135,19 @@ class GalRun:
         self.prop = parse_prop(self.export.companions.get(".prop", "#\n"))
 
     def stable_projections(self) -> set[Proj]:
+        """Return the projections of the GRAFCET's states: the stable ones, and the states an
+        event leads to whose evolution never stabilises (they stand for unstable sinks)."""
         out: set[Proj] = set()
+        settles = FairCTL(self.seen, self.edges, lambda n, e: dict(n)["aux_st"] == 1)
+        stabilises = settles.eu(settles.nodes, settles.states(None))
         for s in self.seen:
             d = dict(s)
             if d["aux_st"] == 1:
                 out |= project_state(d, self.export.backmap, self.target.grafcet, self.an.edges)
+            elif d.get("aux_ev", 0) == 1 and s not in stabilises:
+                out |= project_state(
+                    d, self.export.backmap, self.target.grafcet, self.an.edges, unstable=True
+                )
         return out
 
     def verdicts(self) -> dict[str, bool]:
