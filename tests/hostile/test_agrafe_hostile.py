@@ -217,6 +217,7 @@ def test_integer_constant_value_abc(tmp_path: Path) -> None:
     "spec, fragment",
     [
         ("n=0..x", "expected NAME=LO..HI"),
+        ("n=\u0660..\u0663", "expected NAME=LO..HI"),  # Arabic-Indic digits are not 0..3
         ("n=5..1", "the range is empty"),
         ("zz=0..3", "names no variable"),
         ("a=0..3", "is Boolean"),

@@ -22,7 +22,7 @@ from ...errors import InputError
 from ..expr import Cmp, Expr, IntConst, IntExpr, IntVar, walk
 from ..model import IntRange
 
-_RANGE = re.compile(r"([^=\s]+)=(-?\d{1,18})\.\.(-?\d{1,18})")
+_RANGE = re.compile(r"([^=\s]+)=(-?[0-9]{1,18})\.\.(-?[0-9]{1,18})")
 
 
 def parse_int_ranges(specs: Sequence[str]) -> dict[str, IntRange]:
