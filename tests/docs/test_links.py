@@ -13,6 +13,7 @@ PAGES = sorted(
     + [ROOT / "properties" / "README.md", ROOT / "templates" / "README.md"]
 )
 LINK = re.compile(r"\]\(([^)\s]+)\)")
+UP = re.compile(r"(?<![\w.])(?:\.\./)+[\w.-]*")
 
 
 def _targets(page: Path) -> list[str]:
@@ -33,5 +34,10 @@ def test_the_normative_texts_are_in_docs_and_nothing_points_outside() -> None:
     for name in ("plan-format.md", "grafcet-semantics.md"):
         text = (ROOT / "docs" / "spec" / name).read_text(encoding="utf-8")
         assert "(normative)" in text.splitlines()[0] and "normative specification" in text
+    # a path climbing up in the text (links are checked above) is read from the checkout's
+    # root, as commands are run: it must not name anything beside the clone
     for page in PAGES:
-        assert "../shared" not in page.read_text(encoding="utf-8"), page
+        text = LINK.sub("]", page.read_text(encoding="utf-8"))
+        for up in UP.findall(text):
+            path = (ROOT / up).resolve()
+            assert path.is_relative_to(ROOT), f"{page.name}: {up} leaves the repository"
