@@ -8,12 +8,12 @@ its function, so ``grafcet2smv --help`` stays fast.
 
 from __future__ import annotations
 
-import gc
 import importlib
 
 import typer
 
 from .. import __version__
+from ..collector import collector_paused
 from ..errors import EXIT_TOOL_ERROR, Grafcet2SmvError
 from .ending import finish, release
 
@@ -73,13 +73,8 @@ def _root(
 def _register() -> None:
     # no cycle collection meanwhile: the command modules' imports (pydantic's models among
     # them) make objects that live on, which each collection would scan again
-    collecting = gc.isenabled()
-    gc.disable()
-    try:
+    with collector_paused():
         _import_commands()
-    finally:
-        if collecting:
-            gc.enable()
 
 
 def _import_commands() -> None:

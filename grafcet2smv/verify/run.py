@@ -12,16 +12,15 @@ it decides the formula exactly (``static.decide``), else by the model checker â€
 from __future__ import annotations
 
 import difflib
-import gc
 import time
-from collections.abc import Callable, Iterator, Sequence
-from contextlib import contextmanager
+from collections.abc import Callable, Sequence
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
 from ..check.base import Capability, Query, Target, get_checker
 from ..check.verdict import Result, Status
+from ..collector import collector_paused
 from ..errors import InputError, PlanError
 from ..library.conform import conformance
 from ..library.instantiate import Instance, instantiate
@@ -300,24 +299,6 @@ def load_for_verify(path: str | Path) -> tuple[LoadedPlan, PlanGrafcet]:
     with collector_paused():
         lp = load_plan(path)
         return lp, plan_to_grafcet(lp.plan)
-
-
-@contextmanager
-def collector_paused() -> Iterator[None]:
-    """Pause Python's cycle collector while a plan's long-lived model is built.
-
-    Building a large plan allocates mostly objects that live on; each full
-    collection rescans all of them (a third of the CPU time of a 10,000-command
-    plan). Reference counting still frees what is dropped; cycles wait for the
-    collector, which resumes after the block.
-    """
-    was = gc.isenabled()
-    gc.disable()
-    try:
-        yield
-    finally:
-        if was:
-            gc.enable()
 
 
 def verify_plan(

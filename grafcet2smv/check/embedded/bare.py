@@ -40,6 +40,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 from dataclasses import dataclass, field
+from functools import cached_property
 
 from ...grafcet import relation
 from ...grafcet.model import Grafcet
@@ -85,7 +86,6 @@ class BareFacts:
     first: bool = False  # stored actions on events: points carry the FIRST bit
     _steps_only: Node | None = field(default=None, repr=False)
     _sched: list[tuple[Node, set[str]]] | None = field(default=None, repr=False)
-    _in_range: Node | None = field(default=None, repr=False)
     _unread: set[str] | None = field(default=None, repr=False)
 
     @property
@@ -102,18 +102,15 @@ class BareFacts:
         enc = self.enc
         return (*enc.state_bits, *enc.input_bits, *((FIRST,) if self.first else ()))
 
-    @property
+    @cached_property
     def inputs_in_range(self) -> Node:
         """Return the input vectors whose integer codes are in range (one code per value)."""
-        if self._in_range is None:
-            bdd, enc = self.bdd, self.enc
-            u = bdd.true
-            for lo, hi, bits in enc.int_inputs.values():
-                u &= _codes_upto(bdd, bits, hi - lo)
-            self._in_range = u
-        return self._in_range
+        u = self.bdd.true
+        for lo, hi, bits in self.enc.int_inputs.values():
+            u &= _codes_upto(self.bdd, bits, hi - lo)
+        return u
 
-    @property
+    @cached_property
     def prev_to_input(self) -> dict[str, str]:
         """Return each previous-input bit's input bit (Boolean inputs and integer codes)."""
         return prev_input_bits(self.enc)
