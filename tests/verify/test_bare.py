@@ -25,6 +25,7 @@ from grafcet2smv.grafcet.semantics import event
 from grafcet2smv.verify.bare import analyse
 from tests.check.hier_random import hierarchical
 from tests.check.int_random import edge_chain, with_int_inputs
+from tests.check.station_random import stations
 from tests.verify.bare_explicit import explore
 
 
@@ -385,6 +386,18 @@ def test_random_grafcets_with_integer_inputs_match_the_explicit_exploration(g: G
 @settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(hierarchical())
 def test_random_hierarchical_grafcets_match_the_explicit_exploration(g: Grafcet) -> None:
+    assert_matches_explicit(g)
+
+
+@settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(stations())
+def test_random_coordinated_stations_match_the_explicit_exploration(g: Grafcet) -> None:
+    # the chained fixpoint saturates the events of one station's inputs at a time, then
+    # those with every input: the same points as breadth first, witnesses across its rings
+    from grafcet2smv.check.embedded.bare import _input_groups, build_facts
+    from grafcet2smv.check.embedded.clock import Clock
+
+    assert len(_input_groups(build_facts(g, Clock(None)))) >= 2
     assert_matches_explicit(g)
 
 

@@ -42,8 +42,9 @@ from collections.abc import Iterable
 from dataclasses import dataclass, field
 from functools import cached_property
 
+from ...grafcet import expr as ex
 from ...grafcet import relation
-from ...grafcet.model import Grafcet
+from ...grafcet.model import Grafcet, StoredAction
 from ..verdict import Trace, TraceState
 from .bdd import Manager, Node, and_exists, count_states
 from .clock import Clock
@@ -87,6 +88,8 @@ class BareFacts:
     _steps_only: Node | None = field(default=None, repr=False)
     _sched: list[tuple[Node, set[str]]] | None = field(default=None, repr=False)
     _unread: set[str] | None = field(default=None, repr=False)
+    init: Node = None  # the points of the first event: the initial situation, any inputs
+    _blocks: list[Node] | None = field(default=None, repr=False)
 
     @property
     def bdd(self) -> Manager:
@@ -285,36 +288,70 @@ class BareFacts:
     def _decode(self, st: State, ins: State | None = None) -> TraceState:
         return self.enc.decode(st, ins)
 
+    def first_ring(self, u: Node) -> int | None:
+        """Return the index of the first ring that meets ``u`` (None: no point is in it).
+
+        A binary search over the unions of blocks of rings, then a scan of one block."""
+        bdd, rings = self.bdd, self.rings
+        if self._blocks is None:
+            blocks, acc = [], bdd.false
+            for k, r in enumerate(rings):
+                acc |= r
+                if k % RING_BLOCK == RING_BLOCK - 1 or k == len(rings) - 1:
+                    blocks.append(acc)
+            self._blocks = blocks
+        blocks = self._blocks
+        if not blocks or blocks[-1] & u == bdd.false:
+            return None
+        lo, hi = 0, len(blocks) - 1  # the first block whose union meets u
+        while lo < hi:
+            mid = (lo + hi) // 2
+            if blocks[mid] & u != bdd.false:
+                hi = mid
+            else:
+                lo = mid + 1
+        start = lo * RING_BLOCK
+        return next(k for k in range(start, start + RING_BLOCK) if rings[k] & u != bdd.false)
+
     def transient_trace(self, target: Node, kind: str = "witness") -> tuple[Trace, int] | None:
         """Return a trace whose last event passes through a point of ``target``, and the
-        micro-step (0: the first) of that event at which it does; None if no point is in it."""
+        micro-step (0: the first) of that event at which it does; None if no point is in it.
+
+        From a point of the first ring ``target`` meets, back to a point of the first event:
+        each step back goes to a predecessor (by a micro-step, same inputs, or by an event
+        from an ended point) in the earliest ring that has one, which is before the point's
+        own (it was added as an image of earlier points)."""
         bdd, enc, f = self.bdd, self.enc, self.micro
-        hit = next((j for j, L in enumerate(self.rings) if L & target != bdd.false), None)
+        hit = self.first_ring(target)
         if hit is None:
             return None
         bits = self.point_bits
         point = pick_bits(bdd, self.rings[hit] & target, bits)
         back = [(point, False)]  # (point, reached by an event)
         keys = list(f.next)
-        for j in range(hit, 0, -1):
+        p2i = self.prev_to_input
+        while self.init & bdd.cube(point) == bdd.false:
             self.clock.tick()
             fixed = {b: v for b, v in point.items() if b not in f.next}
-            # the points of the ring before, with the same inputs, whose micro-step leads here
-            before = self.rings[j - 1] & bdd.cube(fixed)
-            if before != bdd.false:
-                before &= self.go
+            # the points, with the same inputs, whose micro-step leads here
+            by_micro = self.go & bdd.cube(fixed)
             for b in keys:
-                if before == bdd.false:
+                if by_micro == bdd.false:
                     break
-                before &= f.next[b] if point[b] else ~f.next[b]
-            by_event = before == bdd.false
-            if by_event:
-                p2i = self.prev_to_input
-                same = {b: point[b] for b in enc.state_bits if b not in p2i}
-                same.update({i: point[p] for p, i in p2i.items()})
-                before = self.rings[j - 1] & ~f.fires & bdd.cube(same)
-            back[-1] = (point, by_event)
-            point = pick_bits(bdd, before, bits)
+                by_micro &= f.next[b] if point[b] else ~f.next[b]
+            same = {b: point[b] for b in enc.state_bits if b not in p2i}
+            same.update({i: point[p] for p, i in p2i.items()})
+            by_event = ~f.fires & bdd.cube(same) if point.get(FIRST, True) else None
+            # each ring's micro-step image is in the rings after it: a micro-step predecessor in
+            # an earlier ring is in the one before
+            j_micro = hit - 1 if hit and self.rings[hit - 1] & by_micro != bdd.false else None
+            j_event = self.first_ring(by_event) if by_event is not None else None
+            event = j_micro is None or (j_event is not None and j_event < j_micro)
+            j = j_event if event else j_micro
+            assert j is not None and j < hit, "a point without an earlier predecessor"
+            back[-1] = (point, event)
+            point = pick_bits(bdd, self.rings[j] & (by_event if event else by_micro), bits)
+            hit = j
             back.append((point, False))
         back.reverse()  # back[0] is a point of ring 0; back[k][1]: reached from back[k-1] by an event
         states = [self._decode(self._initial())]
@@ -383,6 +420,9 @@ def _codes_upto(bdd: Manager, bits: tuple[str, ...], top: int) -> Node:
         le = (~x | le) if (top >> j) & 1 else (~x & le)
     return le
 
+
+# the witnesses' search for the first ring meeting a set: unions of this many rings
+RING_BLOCK = 16
 
 # a cluster of the micro-step's parts grows up to this many nodes (bench/agrafe_check.py)
 CLUSTER_NODES = 20_000
@@ -518,6 +558,7 @@ def _sift_pairs(bdd: Manager) -> None:
 # last sifting, above a floor (small models never pay for it) and below a ceiling (where
 # sifting the rings costs more than it saves: bench/bare.py, docs/performance.md)
 SIFT_FLOOR, SIFT_GROWTH, SIFT_CEILING = 20_000, 4, 400_000
+SIFT_EVERY = 8
 
 
 def _configure(bdd: Manager, **options: bool) -> None:
@@ -527,8 +568,52 @@ def _configure(bdd: Manager, **options: bool) -> None:
         pass
 
 
+def _input_groups(f: BareFacts) -> list[Node]:
+    """Return, for each partial grafcet (when there are two or more), the input vectors in
+    which only the inputs it reads may be true (integer inputs: at ``lo``), once each; none
+    where a single group would allow every input."""
+    g, enc, bdd = f.g, f.enc, f.bdd
+    if len(g.partials) < 2 or not enc.input_bits:
+        return []
+    where = g.partial_of
+    reads: dict[str, set[str]] = {p.name: set() for p in g.partials}
+    for t in g.transitions:
+        for s in t.pre[:1]:
+            if s in where:
+                reads[where[s]] |= ex.variables(t.receptivity)
+    for a in g.actions:
+        if a.step in where:
+            reads[where[a.step]] |= ex.variables(a.condition)
+            if isinstance(a, StoredAction):
+                reads[where[a.step]] |= ex.variables(a.value)
+    bits_of = {n: (b,) for n, b in enc.inputs.items()}
+    bits_of.update({n: bits for n, (_, _, bits) in enc.int_inputs.items()})
+    out: list[Node] = []
+    seen: set[frozenset[str]] = set()
+    for p in g.partials:
+        mine = frozenset(b for n in reads[p.name] for b in bits_of.get(n, ()))
+        if mine in seen or len(mine) == len(enc.input_bits):
+            continue
+        seen.add(mine)
+        out.append(bdd.cube({b: False for b in enc.input_bits if b not in mine}))
+    return out
+
+
 def build_facts(g: Grafcet, clock: Clock) -> BareFacts:
-    """Return the points and stable states of ``g`` (EncodingError: not representable)."""
+    """Return the points and stable states of ``g`` (EncodingError: not representable).
+
+    The points are a least fixpoint, computed by *chaining* rather than breadth first: the
+    events in which only one partial grafcet's inputs are true are saturated group after
+    group (a station moves while the others wait, so the sets stay near a product of the
+    partials' own sets), until no group adds a point; then the events with every input,
+    and again, until a pass with every input adds nothing. Every point added is reachable
+    (an image of reachable points) and the result is closed under the micro-step and every
+    event, so it is the same least fixpoint; only the order differs. Breadth-first rings
+    hold every combination of the micro-step depths that partials evolving side by side
+    are at, and grow as their product (docs/performance.md). A ring is the set of points
+    one image added; a point's predecessor is in an earlier ring, not always the one before
+    (``transient_trace``).
+    """
     first = relation.derive(g).first
     enc = encode(g)
     bdd = enc.bdd
@@ -548,22 +633,39 @@ def build_facts(g: Grafcet, clock: Clock) -> BareFacts:
         primed[FIRST] = FIRST + "'"
     facts = BareFacts(g, enc, micro, clock, [], bdd.false, bdd.false, primed, moves.fires, first)
     go, quiet = facts.go, ~micro.fires
-    Z = frontier = enc.initial & facts.inputs_in_range & (bdd.var(FIRST) if first else bdd.true)
-    rings = [Z]
+    init = enc.initial & facts.inputs_in_range & (bdd.var(FIRST) if first else bdd.true)
+    facts.init = init
+    rings: list[Node] = []
+    Z = bdd.false
     sifted = max(len(bdd), SIFT_FLOOR)
+
+    def saturate(allowed: Node) -> bool:
+        """Add the points of the events whose inputs are in ``allowed``; say if any was new."""
+        nonlocal Z, sifted
+        frontier = (_event_image(facts, Z & quiet) | init) & allowed & ~Z
+        added = False
+        while frontier != bdd.false:
+            clock.tick()
+            Z |= frontier
+            rings.append(frontier)
+            added = True
+            # the manager's size costs a garbage collection: looked at every SIFT_EVERY rings
+            if len(rings) % SIFT_EVERY == 0 and SIFT_GROWTH * sifted < len(bdd) <= SIFT_CEILING:
+                # the order chosen for the micro-step does not suit the growing point sets
+                # (their inputs, met far from the steps that read them): sift again
+                _sift_pairs(bdd)
+                sifted = max(len(bdd), SIFT_FLOOR)
+            new = _micro_image(facts, frontier & go)
+            new |= _event_image(facts, frontier & quiet) & allowed
+            frontier = new & ~Z
+        return added
+
+    groups = _input_groups(facts)
     while True:
-        clock.tick()
-        new = _micro_image(facts, frontier & go) | _event_image(facts, frontier & quiet)
-        frontier = new & ~Z
-        if frontier == bdd.false:
+        while groups and sum(saturate(a) for a in groups):  # every group, then again if one added
+            pass
+        if not saturate(bdd.true):
             break
-        Z |= frontier
-        rings.append(frontier)
-        if SIFT_GROWTH * sifted < len(bdd) <= SIFT_CEILING:
-            # the order chosen for the micro-step does not suit the growing point sets
-            # (their inputs, met far from the steps that read them): sift again
-            _sift_pairs(bdd)
-            sifted = max(len(bdd), SIFT_FLOOR)
     facts.rings, facts.points = rings, Z
     ended = Z & quiet
     p2i = facts.prev_to_input
