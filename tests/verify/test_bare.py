@@ -393,11 +393,12 @@ def test_random_hierarchical_grafcets_match_the_explicit_exploration(g: Grafcet)
 @given(stations())
 def test_random_coordinated_stations_match_the_explicit_exploration(g: Grafcet) -> None:
     # the chained fixpoint saturates the events of one station's inputs at a time, then
-    # those with every input: the same points as breadth first, witnesses across its rings
+    # those with every input: the same points as breadth first, and witnesses across rings
     from grafcet2smv.check.embedded.bare import _input_groups, build_facts
     from grafcet2smv.check.embedded.clock import Clock
 
-    assert len(_input_groups(build_facts(g, Clock(None)))) >= 2
+    facts = build_facts(g, Clock(None))
+    assert len(_input_groups(facts)) >= 2 and facts.rings[0] != facts.init  # one group's inputs
     assert_matches_explicit(g)
 
 

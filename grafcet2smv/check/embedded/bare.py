@@ -602,17 +602,19 @@ def _input_groups(f: BareFacts) -> list[Node]:
 def build_facts(g: Grafcet, clock: Clock) -> BareFacts:
     """Return the points and stable states of ``g`` (EncodingError: not representable).
 
-    The points are a least fixpoint, computed by *chaining* rather than breadth first: the
-    events in which only one partial grafcet's inputs are true are saturated group after
-    group (a station moves while the others wait, so the sets stay near a product of the
-    partials' own sets), until no group adds a point; then the events with every input,
-    and again, until a pass with every input adds nothing. Every point added is reachable
-    (an image of reachable points) and the result is closed under the micro-step and every
-    event, so it is the same least fixpoint; only the order differs. Breadth-first rings
-    hold every combination of the micro-step depths that partials evolving side by side
-    are at, and grow as their product (docs/performance.md). A ring is the set of points
-    one image added; a point's predecessor is in an earlier ring, not always the one before
-    (``transient_trace``).
+    The points are a least fixpoint. With one partial grafcet, or none, it is computed
+    breadth first: each ring one micro-step or one event further. With two or more, it is
+    *chained*: the events in which only one partial's inputs are true are saturated group
+    after group (one station moves while the others wait), until no group adds a point;
+    then the events with every input, from every stable state at once, and again, until a
+    pass with every input adds nothing. A breadth-first ring holds every combination of
+    the micro-step depths that partials evolving side by side are at (the events it
+    continues started at different rings), which grows as the product of the stations
+    enclosed by one coordinator (docs/performance.md); a chained ring holds one station's
+    depths, or one depth of every event. Every point added is an image of reachable points,
+    and the result is closed under the micro-step and every event: the same least fixpoint,
+    in another order. A ring is the set of points one image added; a point's predecessor
+    is in an earlier ring, not always the one before (``transient_trace``).
     """
     first = relation.derive(g).first
     enc = encode(g)
@@ -662,7 +664,7 @@ def build_facts(g: Grafcet, clock: Clock) -> BareFacts:
 
     groups = _input_groups(facts)
     while True:
-        while groups and sum(saturate(a) for a in groups):  # every group, then again if one added
+        while sum(saturate(a) for a in groups):  # every group, again while one adds
             pass
         if not saturate(bdd.true):
             break
