@@ -398,7 +398,7 @@ def test_random_coordinated_stations_match_the_explicit_exploration(g: Grafcet) 
     from grafcet2smv.check.embedded.clock import Clock
 
     facts = build_facts(g, Clock(None))
-    assert len(_input_groups(facts)) >= 2 and facts.rings[0] != facts.init  # one group's inputs
+    assert len(_input_groups(facts)) >= 2 and facts.rings.ring(0) != facts.init  # one group's inputs
     assert_matches_explicit(g)
 
 

@@ -71,6 +71,59 @@ def pick_bits(bdd: Manager, u: Node, bits: Iterable[str]) -> State:
     return out
 
 
+class Rings:
+    """The rings of a points fixpoint, with the witnesses' questions: which ring first meets
+    a set, and a point of a ring inside a set."""
+
+    def __init__(self, bdd: Manager) -> None:
+        self.bdd = bdd
+        self.rings: list[Node] = []
+        self._blocks: list[Node] | None = None
+
+    def __len__(self) -> int:
+        return len(self.rings)
+
+    def append(self, u: Node) -> None:
+        self.rings.append(u)
+        self._blocks = None
+
+    def ring(self, k: int) -> Node:
+        return self.rings[k]
+
+    def meets(self, k: int, u: Node) -> bool:
+        return self.rings[k] & u != self.bdd.false
+
+    def first(self, u: Node) -> int | None:
+        """Return the index of the first ring that meets ``u`` (None: no ring does).
+
+        A binary search over the unions of blocks of rings, then a scan of one block."""
+        bdd, rings = self.bdd, self.rings
+        if self._blocks is None:
+            blocks, acc = [], bdd.false
+            for k, r in enumerate(rings):
+                acc |= r
+                if k % RING_BLOCK == RING_BLOCK - 1 or k == len(rings) - 1:
+                    blocks.append(acc)
+            self._blocks = blocks
+        blocks = self._blocks
+        v = u
+        if not blocks or blocks[-1] & v == bdd.false:
+            return None
+        lo, hi = 0, len(blocks) - 1  # the first block whose union meets u
+        while lo < hi:
+            mid = (lo + hi) // 2
+            if blocks[mid] & v != bdd.false:
+                hi = mid
+            else:
+                lo = mid + 1
+        start = lo * RING_BLOCK
+        return next(k for k in range(start, start + RING_BLOCK) if rings[k] & v != bdd.false)
+
+    def pick(self, k: int, u: Node, bits: Iterable[str]) -> State:
+        """Return a point of ring ``k`` inside ``u`` (each bit false where it can be)."""
+        return pick_bits(self.bdd, self.rings[k] & u, bits)
+
+
 @dataclass
 class BareFacts:
     """The points, their rings and the stable states of one GRAFCET; sets on demand."""
@@ -79,7 +132,7 @@ class BareFacts:
     enc: Encoding
     micro: MicroStep
     clock: Clock
-    rings: list[Node]
+    rings: Rings
     points: Node
     stable: Node  # the reachable stable states (situation and previous inputs; no error)
     primed: dict[str, str] = field(default_factory=dict)  # the primed copy of each point bit
@@ -89,7 +142,6 @@ class BareFacts:
     _sched: list[tuple[Node, set[str]]] | None = field(default=None, repr=False)
     _unread: set[str] | None = field(default=None, repr=False)
     init: Node = None  # the points of the first event: the initial situation, any inputs
-    _blocks: list[Node] | None = field(default=None, repr=False)
 
     @property
     def bdd(self) -> Manager:
@@ -288,31 +340,6 @@ class BareFacts:
     def _decode(self, st: State, ins: State | None = None) -> TraceState:
         return self.enc.decode(st, ins)
 
-    def first_ring(self, u: Node) -> int | None:
-        """Return the index of the first ring that meets ``u`` (None: no point is in it).
-
-        A binary search over the unions of blocks of rings, then a scan of one block."""
-        bdd, rings = self.bdd, self.rings
-        if self._blocks is None:
-            blocks, acc = [], bdd.false
-            for k, r in enumerate(rings):
-                acc |= r
-                if k % RING_BLOCK == RING_BLOCK - 1 or k == len(rings) - 1:
-                    blocks.append(acc)
-            self._blocks = blocks
-        blocks = self._blocks
-        if not blocks or blocks[-1] & u == bdd.false:
-            return None
-        lo, hi = 0, len(blocks) - 1  # the first block whose union meets u
-        while lo < hi:
-            mid = (lo + hi) // 2
-            if blocks[mid] & u != bdd.false:
-                hi = mid
-            else:
-                lo = mid + 1
-        start = lo * RING_BLOCK
-        return next(k for k in range(start, start + RING_BLOCK) if rings[k] & u != bdd.false)
-
     def transient_trace(self, target: Node, kind: str = "witness") -> tuple[Trace, int] | None:
         """Return a trace whose last event passes through a point of ``target``, and the
         micro-step (0: the first) of that event at which it does; None if no point is in it.
@@ -322,19 +349,22 @@ class BareFacts:
         from an ended point) in the earliest ring that has one, which is before the point's
         own (it was added as an image of earlier points)."""
         bdd, enc, f = self.bdd, self.enc, self.micro
-        hit = self.first_ring(target)
+        hit = self.rings.first(target)
         if hit is None:
             return None
         bits = self.point_bits
-        point = pick_bits(bdd, self.rings[hit] & target, bits)
+        point = self.rings.pick(hit, target, bits)
         back = [(point, False)]  # (point, reached by an event)
         keys = list(f.next)
         p2i = self.prev_to_input
         while self.init & bdd.cube(point) == bdd.false:
             self.clock.tick()
+            # a micro-step predecessor (same inputs) in an earlier ring is in the one before
+            # (each ring's micro-step image is in the rings after it)
             fixed = {b: v for b, v in point.items() if b not in f.next}
-            # the points, with the same inputs, whose micro-step leads here
-            by_micro = self.go & bdd.cube(fixed)
+            by_micro = self.rings.ring(hit - 1) & bdd.cube(fixed) if hit else bdd.false
+            if by_micro != bdd.false:
+                by_micro &= self.go
             for b in keys:
                 if by_micro == bdd.false:
                     break
@@ -342,15 +372,12 @@ class BareFacts:
             same = {b: point[b] for b in enc.state_bits if b not in p2i}
             same.update({i: point[p] for p, i in p2i.items()})
             by_event = ~f.fires & bdd.cube(same) if point.get(FIRST, True) else None
-            # each ring's micro-step image is in the rings after it: a micro-step predecessor in
-            # an earlier ring is in the one before
-            j_micro = hit - 1 if hit and self.rings[hit - 1] & by_micro != bdd.false else None
-            j_event = self.first_ring(by_event) if by_event is not None else None
-            event = j_micro is None or (j_event is not None and j_event < j_micro)
-            j = j_event if event else j_micro
+            j_event = self.rings.first(by_event) if by_event is not None else None
+            event = by_micro == bdd.false or (j_event is not None and j_event < hit - 1)
+            j = j_event if event else hit - 1
             assert j is not None and j < hit, "a point without an earlier predecessor"
             back[-1] = (point, event)
-            point = pick_bits(bdd, self.rings[j] & (by_event if event else by_micro), bits)
+            point = self.rings.pick(j, by_event if event else by_micro, bits)
             hit = j
             back.append((point, False))
         back.reverse()  # back[0] is a point of ring 0; back[k][1]: reached from back[k-1] by an event
@@ -554,11 +581,11 @@ def _sift_pairs(bdd: Manager) -> None:
         pass
 
 
-# re-sift during the points fixpoint when the manager has grown this many times since the
-# last sifting, above a floor (small models never pay for it) and below a ceiling (where
-# sifting the rings costs more than it saves: bench/bare.py, docs/performance.md)
-SIFT_FLOOR, SIFT_GROWTH, SIFT_CEILING = 20_000, 4, 400_000
-SIFT_EVERY = 8
+# re-sift during the points fixpoint when the points' BDD has grown this many times since
+# the last sifting, above a floor of nodes (small models never pay for it), while the
+# manager (the rings kept for the witnesses included) is below a ceiling, past which a
+# sifting costs more than it saves (bench/agrafe_check.py, docs/performance.md)
+SIFT_FLOOR, SIFT_GROWTH, SIFT_CEILING = 2_500, 4, 2_000_000
 
 
 def _configure(bdd: Manager, **options: bool) -> None:
@@ -633,13 +660,13 @@ def build_facts(g: Grafcet, clock: Clock) -> BareFacts:
     primed = dict(enc.primed)
     if first:
         primed[FIRST] = FIRST + "'"
-    facts = BareFacts(g, enc, micro, clock, [], bdd.false, bdd.false, primed, moves.fires, first)
+    facts = BareFacts(g, enc, micro, clock, Rings(bdd), bdd.false, bdd.false, primed, moves.fires, first)
     go, quiet = facts.go, ~micro.fires
     init = enc.initial & facts.inputs_in_range & (bdd.var(FIRST) if first else bdd.true)
     facts.init = init
-    rings: list[Node] = []
+    rings = facts.rings
     Z = bdd.false
-    sifted = max(len(bdd), SIFT_FLOOR)
+    sifted = SIFT_FLOOR
 
     def saturate(allowed: Node) -> bool:
         """Add the points of the events whose inputs are in ``allowed``; say if any was new."""
@@ -651,12 +678,11 @@ def build_facts(g: Grafcet, clock: Clock) -> BareFacts:
             Z |= frontier
             rings.append(frontier)
             added = True
-            # the manager's size costs a garbage collection: looked at every SIFT_EVERY rings
-            if len(rings) % SIFT_EVERY == 0 and SIFT_GROWTH * sifted < len(bdd) <= SIFT_CEILING:
+            if SIFT_GROWTH * sifted < len(Z) and len(bdd) <= SIFT_CEILING:
                 # the order chosen for the micro-step does not suit the growing point sets
                 # (their inputs, met far from the steps that read them): sift again
                 _sift_pairs(bdd)
-                sifted = max(len(bdd), SIFT_FLOOR)
+                sifted = max(len(Z), SIFT_FLOOR)
             new = _micro_image(facts, frontier & go)
             new |= _event_image(facts, frontier & quiet) & allowed
             frontier = new & ~Z
