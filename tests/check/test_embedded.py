@@ -170,3 +170,38 @@ def test_a_state_count_too_large_for_a_double_is_unknown_not_a_crash() -> None:
     # CUDD counts in a double: 2^1099 overflows it, and past 2^53 it may round
     assert count_states(bdd, u, 1100) is None
     assert count_states(bdd, bdd.var("b1") | bdd.var("b2"), 62) is None
+
+
+def test_a_low_path_is_the_least_assignment_in_the_manager_order() -> None:
+    # one walk down the graph (complemented edges included) against every assignment
+    import itertools
+    import random
+
+    from grafcet2smv.check.embedded.bdd import new_manager, pick_low
+
+    bdd = new_manager()
+    names = [f"v{i}" for i in range(6)]
+    bdd.declare(*names)
+    order = sorted(names, key=bdd.level_of_var)
+    rng = random.Random(7)
+    for _ in range(400):
+        u = bdd.false
+        for _ in range(rng.randint(1, 4)):
+            term = bdd.true
+            for v in rng.sample(names, rng.randint(1, 4)):
+                term &= bdd.var(v) if rng.random() < 0.5 else ~bdd.var(v)
+            u |= term
+        if rng.random() < 0.5:
+            u = ~u
+        if u == bdd.false:
+            continue
+        path = pick_low(bdd, u)
+        assert path is not None
+        got = {v: path.get(v, False) for v in names}
+        assert bdd.let(got, u) == bdd.true
+        least = next(
+            dict(zip(order, bits, strict=True))
+            for bits in itertools.product((False, True), repeat=len(order))
+            if bdd.let(dict(zip(order, bits, strict=True)), u) == bdd.true
+        )
+        assert got == least

@@ -46,7 +46,7 @@ from ...grafcet import expr as ex
 from ...grafcet import relation
 from ...grafcet.model import Grafcet, StoredAction
 from ..verdict import Trace, TraceState
-from .bdd import Manager, Node, and_exists, count_states
+from .bdd import Manager, Node, and_exists, count_states, pick_low
 from .clock import Clock
 from .encoding import ERR_CONFLICT, ERR_RANGE, ERR_UNSTABLE, Encoding, encode
 from .event import MicroStep, micro_step
@@ -56,8 +56,12 @@ FIRST = "F.first"  # a point bit: this point is the first micro-step of its exte
 
 
 def pick_bits(bdd: Manager, u: Node, bits: Iterable[str]) -> State:
-    """Return an assignment of ``bits`` inside the non-empty ``u``: each false where it can be."""
-    out: State = {}
+    """Return an assignment of ``bits`` inside the non-empty ``u``: each false where it can be
+    (first in the manager's order, where the package shows its graph; else in ``bits``'s)."""
+    path = pick_low(bdd, u)
+    if path is not None:
+        return {b: path.get(b, False) for b in bits}
+    out: State = {}  # pragma: no cover - another BDD package
     free = set(bits) - set(bdd.support(u))
     for b in bits:
         if b in free:  # u does not read it: false works

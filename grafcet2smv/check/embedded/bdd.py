@@ -46,6 +46,27 @@ def and_exists(bdd: Manager, u: Node, v: Node, qvars: Iterable[str]) -> Node:
     return bdd.exist(names, u & v)
 
 
+def pick_low(bdd: Manager, u: Node) -> dict[str, bool] | None:
+    """Return the variables on one path of the non-empty ``u`` to true, each false where it
+    can be in the manager's order (the low branch whenever it is not empty); the variables
+    off the path are free. None where the package does not show its nodes' branches.
+
+    One walk down the graph instead of one substitution per variable; CUDD's complemented
+    edges: a negated node's branches are the complements of its regular node's."""
+    if not hasattr(u, "negated"):  # pragma: no cover - another package
+        return None
+    out: dict[str, bool] = {}
+    true, false = bdd.true, bdd.false
+    while u != true:
+        assert u != false
+        lo, hi = (~u.low, ~u.high) if u.negated else (u.low, u.high)
+        if lo != false:
+            out[u.var], u = False, lo
+        else:
+            out[u.var], u = True, hi
+    return out
+
+
 def count_states(bdd: Manager, u: Node, nvars: int) -> int | None:
     """Return the number of assignments of ``nvars`` variables in ``u`` (None: too many to count).
 
