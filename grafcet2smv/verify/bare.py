@@ -306,11 +306,15 @@ Phase = Callable[[BareFacts, _Run, dict[str, object], Sequence[tuple[str, ...]],
 
 
 def _linked(g: Grafcet) -> set[str]:
-    """Return the steps some path of the step/transition graph leads to from an initial step."""
+    """Return the steps some path of the step/transition graph leads to from a step that can
+    be activated otherwise: an initial step, a step with an activation link (its enclosing
+    step activates it) or a step a forcing order names."""
     import networkx as nx
 
+    starts = set(g.initial_steps) | {s.name for s in g.steps if s.activation_link}
+    starts |= {s for f in g.forcing for s in f.steps}
     found: set[str] = set()
-    for s in g.initial_steps:
+    for s in starts:
         found |= {n for k, n in nx.descendants(g.graph, ("S", s)) if k == "S"} | {s}
     return found
 
@@ -327,7 +331,8 @@ def _steps(
         if target == f.bdd.false:
             why = f"step {s.name} is active in no reachable stable situation"
             if s.name not in linked:
-                why += " (no path of transitions leads to it from an initial step)"
+                why += " (no path of transitions leads to it from an initial step, an activation"
+                why += " link or a forcing order)"
             run.result(pid, Status.VIOLATED, t0, why)
             continue
         trace = f.trace_to_stable(target) if run.witnesses else None

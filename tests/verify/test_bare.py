@@ -134,6 +134,28 @@ def test_a_step_passed_through_is_unreachable_but_its_exit_fires() -> None:
     assert "micro-step 2" in by_id(a)["transition-can-fire[t2]"].message
 
 
+def test_a_step_after_an_activation_link_is_linked_and_one_without_a_path_is_not() -> None:
+    from grafcet2smv.grafcet.model import Partial
+
+    g = Grafcet(
+        "g",
+        (Step("1", True), Step("2"), Step("11", activation_link=True), Step("12"), Step("13")),
+        (
+            Transition("t1", ("1",), ("2",), E("a")),
+            Transition("u1", ("11",), ("12",), E("b")),
+            Transition("u2", ("12",), ("11",), E("1")),
+        ),
+        inputs("a", "b"),
+        (),
+        (Partial("G0", ("1", "2")), Partial("P", ("11", "12", "13"), "2")),
+    )
+    r = by_id(analyse(g))
+    passed, alone = r["step-reachable[12]"], r["step-reachable[13]"]
+    assert passed.status is Status.VIOLATED and alone.status is Status.VIOLATED
+    assert "within transient evolutions" in passed.message and "no path" not in passed.message
+    assert "no path of transitions" in alone.message
+
+
 def test_a_race_is_found_per_variable_with_its_trace() -> None:
     g = model(
         ["1", "2", "3"],
