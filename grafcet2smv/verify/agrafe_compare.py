@@ -278,6 +278,9 @@ REASONS = {
     "fires": "AGRAFE says it never fires; a witness where it fires replays",
     "initial-activation": "initial steps do not run their activation actions (spec §2: the"
     " initial situation is given, variables at their initial values); AGRAFE runs them",
+    "selection-race": "two transitions leaving one step, with receptivities true together, fire"
+    " at once (IEC 60848 rule 4) and activate steps writing different values; AGRAFE looks"
+    " for races between steps it finds concurrent only, and a witness replays",
 }
 
 
@@ -341,7 +344,47 @@ def explain(
                     out[key] = "parallel-write"
             elif s.kind == "transition never fires" and initial_activation:
                 out[key] = "initial-activation"
+            elif s.kind == "race on variable" and f"race {x}" in witnessed:
+                if _selection_race(g, str(x)):
+                    out[key] = "selection-race"
     return out
+
+
+def _activated(g: object, post: tuple[str, ...]) -> set[str]:
+    """Return the steps a firing into ``post`` activates: those steps, and the steps with an
+    activation link of the partials they enclose, transitively."""
+    from ..grafcet.model import Grafcet
+
+    assert isinstance(g, Grafcet)
+    out, todo = set(), list(post)
+    while todo:
+        s = todo.pop()
+        if s in out:
+            continue
+        out.add(s)
+        for p in g.partials:
+            if p.enclosing == s:
+                todo.extend(q for q in p.steps if g.step_by_name[q].activation_link)
+    return out
+
+
+def _selection_race(g: object, variable: str) -> bool:
+    """Return whether two transitions leaving one step activate steps whose activation actions
+    write ``variable`` (a race AGRAFE's concurrency cannot see)."""
+    from ..grafcet.model import Grafcet
+
+    assert isinstance(g, Grafcet)
+    writers = {
+        a.step for a in g.stored_actions if a.variable == variable and a.when == "activation"
+    }
+    for s in g.steps:
+        out = g.downstream(s.name)
+        for i, t in enumerate(out):
+            for u in out[i + 1 :]:
+                a, b = _activated(g, t.post) & writers, _activated(g, u.post) & writers
+                if a and b and (a | b) != (a & b):
+                    return True
+    return False
 
 
 def _key(kind: str, x: object) -> str:

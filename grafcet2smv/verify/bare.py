@@ -227,7 +227,9 @@ def analyse(
     """
     for gr in exclusive:  # as parse_groups makes them: a group of one step cannot fail
         if len(set(gr)) != len(gr) or len(gr) < 2 or any(n not in g.step_by_name for n in gr):
-            raise ValueError(f"steps-exclusive group {gr!r}: two or more distinct steps of the model")
+            raise ValueError(
+                f"steps-exclusive group {gr!r}: two or more distinct steps of the model"
+            )
     t_start = time.monotonic()
     clock = Clock(timeout)
     delays = frozenset(v.name for v in g.inputs if DELAY.search(v.comment))

@@ -120,3 +120,24 @@ def test_a_step_passed_through_is_not_reachable_in_a_stable_situation() -> None:
     )
     assert s.agrafe_only == {"21"}
     assert inst.reasons["reachable step 21"] == "transient-only"
+
+
+def test_a_selection_race_needs_two_transitions_leaving_one_step() -> None:
+    # the plant's race on K2: 202 -> 201 (K2 := 0) and 202 -> 203 (K2 := K2 + 1) fire together
+    from grafcet2smv.grafcet.expr import TRUE, Const
+    from grafcet2smv.grafcet.model import Grafcet, Step, StoredAction, Transition
+    from grafcet2smv.verify.agrafe_compare import _selection_race
+
+    def model(transitions: tuple[Transition, ...]) -> Grafcet:
+        steps = (Step("1", True), Step("2"), Step("3"))
+        writes = (
+            StoredAction("2", "k", Const(True), "activation"),
+            StoredAction("3", "k", Const(False), "activation"),
+        )
+        return Grafcet("g", steps, transitions, (), writes)
+
+    selection = (Transition("a", ("1",), ("2",), TRUE), Transition("b", ("1",), ("3",), TRUE))
+    split = (Transition("a", ("1",), ("2", "3"), TRUE),)
+    assert _selection_race(model(selection), "k")
+    assert not _selection_race(model(split), "k")  # one transition: concurrent steps
+    assert not _selection_race(model(selection), "other")

@@ -50,7 +50,10 @@ def stations(draw: st.DrawFn) -> Grafcet:
         StoredAction("1", "fb", FALSE, "activation"),
     ]
     shared = draw(st.booleans())
-    for name, enclosing, ins, flag in (("A", "2", ["x1", "x2"], "fa"), ("B", "3", ["y1", "y2"], "fb")):
+    for name, enclosing, ins, flag in (
+        ("A", "2", ["x1", "x2"], "fa"),
+        ("B", "3", ["y1", "y2"], "fb"),
+    ):
         n = draw(st.integers(2, 3))
         own = [f"{name.lower()}{k}" for k in range(1, n + 1)]
         links = draw(st.lists(st.sampled_from(own), min_size=1, max_size=2, unique=True))

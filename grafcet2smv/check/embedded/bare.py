@@ -589,7 +589,7 @@ def _sift_pairs(bdd: Manager) -> None:
 # the last sifting, above a floor of nodes (small models never pay for it), while the
 # manager (the rings kept for the witnesses included) is below a ceiling, past which a
 # sifting costs more than it saves (bench/agrafe_check.py, docs/performance.md)
-SIFT_FLOOR, SIFT_GROWTH, SIFT_CEILING = 2_500, 4, 2_000_000
+SIFT_FLOOR, SIFT_GROWTH, SIFT_CEILING = 2_500, 4, 1_000_000
 
 
 def _configure(bdd: Manager, **options: bool) -> None:
@@ -617,7 +617,7 @@ def _input_groups(f: BareFacts) -> list[Node]:
             reads[where[a.step]] |= ex.variables(a.condition)
             if isinstance(a, StoredAction):
                 reads[where[a.step]] |= ex.variables(a.value)
-    bits_of = {n: (b,) for n, b in enc.inputs.items()}
+    bits_of: dict[str, tuple[str, ...]] = {n: (b,) for n, b in enc.inputs.items()}
     bits_of.update({n: bits for n, (_, _, bits) in enc.int_inputs.items()})
     out: list[Node] = []
     seen: set[frozenset[str]] = set()
@@ -664,7 +664,9 @@ def build_facts(g: Grafcet, clock: Clock) -> BareFacts:
     primed = dict(enc.primed)
     if first:
         primed[FIRST] = FIRST + "'"
-    facts = BareFacts(g, enc, micro, clock, Rings(bdd), bdd.false, bdd.false, primed, moves.fires, first)
+    facts = BareFacts(
+        g, enc, micro, clock, Rings(bdd), bdd.false, bdd.false, primed, moves.fires, first
+    )
     go, quiet = facts.go, ~micro.fires
     init = enc.initial & facts.inputs_in_range & (bdd.var(FIRST) if first else bdd.true)
     facts.init = init
