@@ -110,18 +110,17 @@ class Rings:
                     blocks.append(acc)
             self._blocks = blocks
         blocks = self._blocks
-        v = u
-        if not blocks or blocks[-1] & v == bdd.false:
+        if not blocks or blocks[-1] & u == bdd.false:
             return None
         lo, hi = 0, len(blocks) - 1  # the first block whose union meets u
         while lo < hi:
             mid = (lo + hi) // 2
-            if blocks[mid] & v != bdd.false:
+            if blocks[mid] & u != bdd.false:
                 hi = mid
             else:
                 lo = mid + 1
         start = lo * RING_BLOCK
-        return next(k for k in range(start, start + RING_BLOCK) if rings[k] & v != bdd.false)
+        return next(k for k in range(start, start + RING_BLOCK) if rings[k] & u != bdd.false)
 
     def pick(self, k: int, u: Node, bits: Iterable[str]) -> State:
         """Return a point of ring ``k`` inside ``u`` (each bit false where it can be)."""
