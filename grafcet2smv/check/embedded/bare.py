@@ -30,10 +30,11 @@ are not expanded. So:
   fire anything (its successors are the same situation with any previous inputs,
   so such a state never evolves, and a state without it reaches one that fires).
 
-Witnesses are paths of events from the initial state, found backwards through
-the breadth-first rings of the points (each step back a micro-step or an event),
-inputs chosen false wherever that still works; the last event of a witness is
-followed to its end on the concrete values (a stable state or an error sink).
+The points fixpoint is breadth first with one partial grafcet, chained with two or
+more (``build_facts``). Witnesses are paths of events from the initial state, found
+backwards through its rings (each step back a micro-step or an event, to an earlier
+ring), inputs chosen false wherever that still works; the last event of a witness
+is followed to its end on the concrete values (a stable state or an error sink).
 """
 
 from __future__ import annotations
