@@ -24,6 +24,7 @@ from ..query import (
     Target,
     commands_finish,
     justice_for,
+    state_refusal,
 )
 from .verdict import Result
 
@@ -39,6 +40,7 @@ __all__ = [  # what a check is asked lives in ..query (below export/ and check/)
     "Query",
     "REGISTRY",
     "Target",
+    "around_refusals",
     "commands_finish",
     "get_checker",
     "justice_for",
@@ -117,3 +119,22 @@ def get_checker(name: str, **options: object) -> Checker:
         raise InputError(f"unknown backend {name!r}; known: {', '.join(REGISTRY)}")
     factory: Callable[..., Checker] = getattr(importlib.import_module(spec.module), spec.cls)
     return factory(**{**spec.options, **options})
+
+
+def around_refusals(
+    target: Target,
+    queries: Sequence[Query],
+    refuse: Callable[[Query, str], Result],
+    check: Callable[[Sequence[Query]], list[Result]],
+) -> list[Result] | None:
+    """Return one Result per query when some read an atom without a value on a state (an
+    output that follows the inputs, ``query.state_refusal``): those ``refuse(query, why)``
+    (UNSUPPORTED, never built), the others ``check``ed, in the queries' order. None when
+    no query is refused."""
+    why = [state_refusal(target.grafcet, q.formula) for q in queries]
+    if not any(why):
+        return None
+    done = {i: refuse(q, w) for i, (q, w) in enumerate(zip(queries, why, strict=True)) if w}
+    asked = [q for i, q in enumerate(queries) if i not in done]
+    rest = iter(check(asked) if asked else [])
+    return [done[i] if i in done else next(rest) for i in range(len(queries))]

@@ -68,26 +68,12 @@ def feedback_transitions(g: Grafcet) -> frozenset[str]:
     entered again by a firing of the turn, from an upstream step of its own), so
     every turn fires one of these: the SMV export marks only states that do.
     """
-    succ: dict[str, list[str]] = {s.name: [] for s in g.steps}
-    for tr in g.transitions:
-        for a in tr.pre:
-            succ[a].extend(tr.post)
-    post: list[str] = []
-    seen: set[str] = set()
-    for root in [s.name for s in g.steps if s.initial] + [s.name for s in g.steps]:
-        if root in seen:
-            continue
-        seen.add(root)
-        stack = [(root, iter(succ[root]))]
-        while stack:
-            node, it = stack[-1]
-            nxt = next((x for x in it if x not in seen), None)
-            if nxt is None:
-                post.append(node)
-                stack.pop()
-            else:
-                seen.add(nxt)
-                stack.append((nxt, iter(succ[nxt])))
+    import networkx as nx
+
+    steps = nx.DiGraph()  # initial steps first: the DFS roots, in this order
+    steps.add_nodes_from([s.name for s in g.steps if s.initial] + [s.name for s in g.steps])
+    steps.add_edges_from((a, b) for tr in g.transitions for a in tr.pre for b in tr.post)
+    post = list(nx.dfs_postorder_nodes(steps))
     rank = {s: k for k, s in enumerate(reversed(post))}
     return frozenset(
         tr.name for tr in g.transitions if any(rank[b] <= rank[a] for a in tr.pre for b in tr.post)

@@ -608,10 +608,9 @@ def _input_groups(f: BareFacts) -> list[Node]:
         return []
     where = g.partial_of
     reads: dict[str, set[str]] = {p.name: set() for p in g.partials}
-    for t in g.transitions:
-        for s in t.pre[:1]:
-            if s in where:
-                reads[where[s]] |= ex.variables(t.receptivity)
+    for t in g.transitions:  # a transition belongs to its (first) upstream step's partial
+        if t.pre and t.pre[0] in where:
+            reads[where[t.pre[0]]] |= ex.variables(t.receptivity)
     for a in g.actions:
         if a.step in where:
             reads[where[a.step]] |= ex.variables(a.condition)
@@ -700,7 +699,7 @@ def build_facts(g: Grafcet, clock: Clock) -> BareFacts:
             pass
         if not saturate(bdd.true):
             break
-    facts.rings, facts.points = rings, Z
+    facts.points = Z
     ended = Z & quiet
     p2i = facts.prev_to_input
     if p2i:

@@ -8,7 +8,6 @@ from collections.abc import Callable, Sequence
 from ...ctl import syntax as s
 from ...grafcet.collapse import collapsible
 from ...grafcet.model import Grafcet
-from ...query import state_refusal
 from ..base import (
     COMMANDS_FINISH,
     Availability,
@@ -16,6 +15,7 @@ from ..base import (
     Justice,
     Query,
     Target,
+    around_refusals,
     justice_for,
 )
 from ..verdict import Result, Status, Trace
@@ -82,25 +82,21 @@ class EmbeddedChecker:
 
         ``on_result`` is called with each result as soon as it is decided (progress)."""
         clock = Clock(timeout)
-        refused = [state_refusal(target.grafcet, q.formula) for q in queries]
-        if any(refused):  # atoms without a value on a state: answered UNSUPPORTED, unbuilt
-            done = {
-                i: self._result(q, Status.UNSUPPORTED, assumption, clock, message=why)
-                for i, (q, why) in enumerate(zip(queries, refused, strict=True))
-                if why
-            }
+
+        def refuse(q: Query, why: str) -> Result:
+            r = self._result(q, Status.UNSUPPORTED, assumption, clock, message=why)
             if on_result is not None:
-                for r in done.values():
-                    on_result(r)
-            asked = [q for i, q in enumerate(queries) if i not in done]
-            rest = iter(
-                self.check(
-                    target, asked, assumption=assumption, timeout=timeout, on_result=on_result
-                )
-                if asked
-                else []
+                on_result(r)
+            return r
+
+        def rest(asked: Sequence[Query]) -> list[Result]:
+            return self.check(
+                target, asked, assumption=assumption, timeout=timeout, on_result=on_result
             )
-            return [done[i] if i in done else next(rest) for i in range(len(queries))]
+
+        refused = around_refusals(target, queries, refuse, rest)
+        if refused is not None:  # atoms without a value on a state: UNSUPPORTED, unbuilt
+            return refused
         justice = justice_for(target, assumption)
         results: list[Result] = []
         model: SymbolicModel | RelationalModel | None = None

@@ -6,8 +6,15 @@ import time
 from collections.abc import Sequence
 
 from ...ctl import syntax as s
-from ...query import state_refusal
-from ..base import COMMANDS_FINISH, Availability, Capability, Query, Target, justice_for
+from ..base import (
+    COMMANDS_FINISH,
+    Availability,
+    Capability,
+    Query,
+    Target,
+    around_refusals,
+    justice_for,
+)
 from ..verdict import Result, Status
 from .graph import TooLarge, build_graph
 from .label import Labeller
@@ -54,26 +61,24 @@ class ExplicitChecker:
     ) -> list[Result]:
         """Return one Result per query; a model above the limits is UNSUPPORTED, never guessed."""
         t0 = time.monotonic()
-        refused = [state_refusal(target.grafcet, q.formula) for q in queries]
-        if any(refused):  # atoms without a value on a state: answered UNSUPPORTED
-            asked = [q for q, why in zip(queries, refused, strict=True) if not why]
-            rest = iter(
-                self.check(target, asked, assumption=assumption, timeout=timeout) if asked else []
+
+        def refuse(q: Query, why: str) -> Result:
+            return Result(
+                q.id,
+                q.text or s.to_text(q.formula),
+                Status.UNSUPPORTED,
+                NAME,
+                assumption,
+                time.monotonic() - t0,
+                message=why,
             )
-            return [
-                Result(
-                    q.id,
-                    q.text or s.to_text(q.formula),
-                    Status.UNSUPPORTED,
-                    NAME,
-                    assumption,
-                    time.monotonic() - t0,
-                    message=why,
-                )
-                if why
-                else next(rest)
-                for q, why in zip(queries, refused, strict=True)
-            ]
+
+        def rest(asked: Sequence[Query]) -> list[Result]:
+            return self.check(target, asked, assumption=assumption, timeout=timeout)
+
+        refused = around_refusals(target, queries, refuse, rest)
+        if refused is not None:  # atoms without a value on a state: answered UNSUPPORTED
+            return refused
         justice = justice_for(target, assumption)
         deadline = t0 + timeout if timeout is not None else None
 
